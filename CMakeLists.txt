@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(peglab VERSION 0.1.0 LANGUAGES CXX)
+
+# Each engine is optional; asking for one that is not installed is a configure
+# error that names the Debian package (see cmake/PeglabEngines.cmake).
+option(PEGLAB_WITH_BOX2D "Build the Box2D 2.4 backend" ON)
+option(PEGLAB_WITH_BULLET "Build the Bullet 3 backend (double precision)" ON)
+option(PEGLAB_WITH_MUJOCO "Build the MuJoCo 2.2 backend" ON)
+option(PEGLAB_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(PEGLAB_TOP_LEVEL ON)
+else()
+  set(PEGLAB_TOP_LEVEL OFF)
+endif()
+option(PEGLAB_BUILD_TESTS "Build the doctest suite" ${PEGLAB_TOP_LEVEL})
+option(PEGLAB_BUILD_BENCHMARKS "Build peglab-bench (Google Benchmark)" ${PEGLAB_TOP_LEVEL})
+
+set(CMAKE_CXX_EXTENSIONS OFF)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(PeglabTarget)
+include(PeglabEngines)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(backends)
+add_subdirectory(tasks/peg_insertion)
+add_subdirectory(policies)
+add_subdirectory(experiments)
+
+if(PEGLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,49 @@
+#include "peglab/backends/builtin.hpp"
+
+#if PEGLAB_HAVE_BOX2D
+#include "peglab/backends/box2d.hpp"
+#endif
+#if PEGLAB_HAVE_BULLET
+#include "peglab/backends/bullet.hpp"
+#endif
+#if PEGLAB_HAVE_MUJOCO
+#include "peglab/backends/mujoco.hpp"
+#endif
+
+namespace peglab {
+namespace {
+
+BackendEntry not_built(std::string name, std::string description, std::string package,
+                       std::string option) {
+  BackendEntry e;
+  e.name = std::move(name);
+  e.description = std::move(description) + " [not built]";
+  e.built = false;
+  e.missing_hint = "install the Debian package " + package + " and reconfigure with -D" + option +
+                   "=ON (then rebuild)";
+  return e;
+}
+
+}  // namespace
+
+void register_builtin_backends(Registry<BackendEntry>& registry) {
+#if PEGLAB_HAVE_BOX2D
+  registry.add(box2d_backend());
+#else
+  registry.add(not_built("box2d", "Box2D 2.4", "libbox2d-dev", "PEGLAB_WITH_BOX2D"));
+#endif
+#if PEGLAB_HAVE_BULLET
+  registry.add(bullet_backend());
+#else
+  registry.add(not_built("bullet", "Bullet 3 constrained to the plane", "libbullet-dev",
+                         "PEGLAB_WITH_BULLET"));
+#endif
+#if PEGLAB_HAVE_MUJOCO
+  registry.add(mujoco_backend());
+#else
+  registry.add(not_built("mujoco", "MuJoCo 2.2 with slide-x, slide-y, hinge-z joints",
+                         "libmujoco-dev (and libqhull-dev)", "PEGLAB_WITH_MUJOCO"));
+#endif
+}
+
+}  // namespace peglab

@@ -1,0 +1,11 @@
+# peglab_configure_target(<target>): the per-target flags every peglab target uses.
+# Kept per target (never project-wide) so that peglab can be embedded.
+function(peglab_configure_target target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    if(PEGLAB_WERROR)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  endif()
+endfunction()

@@ -1,0 +1,23 @@
+#pragma once
+// Two kinds of failure, mapped to the command line's exit status:
+// InputError (2) for bad usage or bad input, RunError (1) for a failure while running.
+
+#include <stdexcept>
+#include <string>
+
+namespace peglab {
+
+/// Bad input: an unknown name, a missing or mistyped key, a value out of range.
+/// The message names what was wrong (file, line and key when there is one).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A failure while running (an engine refused a model, a file could not be written).
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace peglab

@@ -1,0 +1,62 @@
+#pragma once
+// Name -> entry tables for backends, tasks and policies. Entries are added by explicit
+// register_builtin_*() calls (no static initialisers), so registration survives static
+// linking. An unknown name is an InputError that lists the known names.
+
+#include <algorithm>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "peglab/core/errors.hpp"
+
+namespace peglab {
+
+/// Entry must have `std::string name` and `std::string description` members.
+template <class Entry>
+class Registry {
+ public:
+  /// kind names what the registry holds in messages, e.g. "backend".
+  explicit Registry(std::string kind) : kind_(std::move(kind)) {}
+
+  void add(Entry entry) {
+    if (find(entry.name) != nullptr) {
+      throw RunError(kind_ + " '" + entry.name + "' is registered twice");
+    }
+    entries_.push_back(std::move(entry));
+    std::sort(entries_.begin(), entries_.end(),
+              [](const Entry& a, const Entry& b) { return a.name < b.name; });
+  }
+
+  const Entry* find(std::string_view name) const {
+    for (const Entry& e : entries_) {
+      if (e.name == name) return &e;
+    }
+    return nullptr;
+  }
+
+  /// The entry called name, or InputError "unknown <kind> 'x'; known <kind>s: a, b".
+  const Entry& at(std::string_view name) const {
+    if (const Entry* e = find(name)) return *e;
+    throw InputError("unknown " + kind_ + " '" + std::string(name) + "'; known " + kind_ +
+                     "s: " + known_names());
+  }
+
+  std::string known_names() const {
+    std::string out;
+    for (const Entry& e : entries_) {
+      if (!out.empty()) out += ", ";
+      out += e.name;
+    }
+    return out.empty() ? std::string("(none)") : out;
+  }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  const std::string& kind() const { return kind_; }
+
+ private:
+  std::string kind_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace peglab

@@ -1,0 +1,58 @@
+#pragma once
+// One episode of a task on a world with a policy: reset, then for each control step
+// observe, act, hold the wrench over the physics substeps. Buffers are reused from one
+// run to the next, so the per-step loop does not allocate.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "peglab/core/policy.hpp"
+#include "peglab/core/random.hpp"
+#include "peglab/core/task.hpp"
+#include "peglab/core/world.hpp"
+
+namespace peglab {
+
+struct Trajectory {
+  std::vector<State> states;             ///< s_0 .. s_steps (steps + 1 entries)
+  std::vector<Action> actions;           ///< a_0 .. a_{steps-1}
+  std::vector<double> records;           ///< steps x record_width, row-major
+  std::vector<ContactSummary> contacts;  ///< after each control step
+  int record_width = 0;
+  int steps = 0;          ///< control steps actually run (< horizon if diverged)
+  bool diverged = false;  ///< the divergence guard stopped the rollout
+  int diverged_at = -1;   ///< control step after which the state was bad
+
+  const State& final_state() const { return states[static_cast<std::size_t>(steps)]; }
+  const double* record(int step) const {
+    return records.data() + static_cast<std::size_t>(step) * static_cast<std::size_t>(record_width);
+  }
+};
+
+/// Whether s is finite and inside the episode's divergence box.
+bool state_in_bounds(const State& s, const EpisodeSpec& episode);
+
+/// A world with a task's scene built into it, ready to run episodes.
+class RolloutRunner {
+ public:
+  /// Builds task's scene into world (which must be empty).
+  RolloutRunner(std::unique_ptr<World> world, const Task& task);
+
+  /// Runs one episode from the task's initial state into out (buffers reused).
+  void run(Policy& policy, RandomStream& rng, Trajectory& out);
+
+  World& world() { return *world_; }
+  const Task& task() const { return task_; }
+  BodyId controlled_body() const { return body_; }
+
+ private:
+  std::unique_ptr<World> world_;
+  const Task& task_;
+  BodyId body_{};
+};
+
+/// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state.
+double squared_distance_cost(const Trajectory& trajectory, const State& goal);
+
+}  // namespace peglab

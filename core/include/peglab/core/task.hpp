@@ -1,0 +1,56 @@
+#pragma once
+// A task plugin: builds its scene through World only, and says what an episode is.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "peglab/core/params.hpp"
+#include "peglab/core/types.hpp"
+#include "peglab/core/world.hpp"
+
+namespace peglab {
+
+/// The fixed facts of one episode of a task.
+struct EpisodeSpec {
+  State initial_state = State::Zero();  ///< s0 of the controlled body
+  State goal = State::Zero();           ///< g, with zero goal velocity
+  int horizon = 300;                    ///< control steps T
+  double control_period = 0.1;          ///< [s] an action is held this long
+  int substeps = 10;                    ///< physics steps per control step
+  Vec2 gravity{};                       ///< [m/s^2]
+  /// Divergence guard: a rollout whose state is non-finite or leaves this box
+  /// (|x|,|y| <= position_bound [m], |theta| <= angle_bound [rad],
+  /// speeds <= speed_bound [m/s, rad/s]) is stopped and flagged.
+  double position_bound = 1000.0;
+  double angle_bound = 1000.0;
+  double speed_bound = 1000.0;
+
+  double physics_dt() const { return control_period / substeps; }
+};
+
+/// Immutable once made, so one Task can serve many worlds on many threads.
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual const EpisodeSpec& episode() const = 0;
+  /// Adds the scene's bodies to an empty world; returns the controlled body.
+  virtual BodyId build(World& world) const = 0;
+  /// Whether the final state of a noise-free rollout counts as done.
+  virtual bool success(const State& final_state) const = 0;
+  /// Distance of the pose (x, y, theta) from the goal pose (theta in rad, unweighted).
+  double pose_distance(const State& s) const;
+};
+
+struct TaskEntry {
+  std::string name;
+  std::string description;  ///< one line
+  std::vector<ParamSpec> params;
+  std::function<std::unique_ptr<Task>(const ParamSet&)> make;
+
+  /// A ParamSet with this task's specs, at their defaults.
+  ParamSet default_params() const { return ParamSet("task '" + name + "'", params); }
+};
+
+}  // namespace peglab

@@ -1,0 +1,75 @@
+#include "peglab/core/rollout.hpp"
+
+#include <cmath>
+
+#include "peglab/core/errors.hpp"
+
+namespace peglab {
+
+bool state_in_bounds(const State& s, const EpisodeSpec& e) {
+  if (!s.allFinite()) return false;
+  return std::abs(s[0]) <= e.position_bound && std::abs(s[1]) <= e.position_bound &&
+         std::abs(s[2]) <= e.angle_bound && std::abs(s[3]) <= e.speed_bound &&
+         std::abs(s[4]) <= e.speed_bound && std::abs(s[5]) <= e.speed_bound;
+}
+
+RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task)
+    : world_(std::move(world)), task_(task) {
+  if (!world_) throw RunError("RolloutRunner needs a world");
+  if (world_->body_count() != 0) throw RunError("RolloutRunner needs an empty world");
+  world_->set_gravity(task_.episode().gravity);
+  body_ = task_.build(*world_);
+}
+
+void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
+  const EpisodeSpec& ep = task_.episode();
+  const auto horizon = static_cast<std::size_t>(ep.horizon);
+  const int width = policy.record_width();
+  // size once; a second run of the same shape reuses every buffer
+  out.states.resize(horizon + 1);
+  out.actions.resize(horizon);
+  out.contacts.resize(horizon);
+  out.records.resize(horizon * static_cast<std::size_t>(width));
+  out.record_width = width;
+  out.steps = 0;
+  out.diverged = false;
+  out.diverged_at = -1;
+
+  world_->reset();
+  policy.begin_episode(ep);
+  const double dt = ep.physics_dt();
+
+  State s = make_state(world_->pose(body_), world_->velocity(body_));
+  out.states[0] = s;
+  for (int t = 0; t < ep.horizon; ++t) {
+    const auto ti = static_cast<std::size_t>(t);
+    double* record =
+        width > 0 ? out.records.data() + ti * static_cast<std::size_t>(width) : nullptr;
+    const Action a = policy.act(t, s, rng, record);
+    out.actions[ti] = a;
+    const Wrench w{a[0], a[1], a[2]};
+    for (int k = 0; k < ep.substeps; ++k) {
+      world_->apply_wrench(body_, w);  // a wrench lasts one physics step
+      world_->step(dt);
+    }
+    s = make_state(world_->pose(body_), world_->velocity(body_));
+    out.states[ti + 1] = s;
+    out.contacts[ti] = world_->contact_summary();
+    out.steps = t + 1;
+    if (!a.allFinite() || !state_in_bounds(s, ep)) {
+      out.diverged = true;
+      out.diverged_at = t;
+      break;
+    }
+  }
+}
+
+double squared_distance_cost(const Trajectory& trajectory, const State& goal) {
+  double cost = 0.0;
+  for (int t = 0; t <= trajectory.steps; ++t) {
+    cost += (trajectory.states[static_cast<std::size_t>(t)] - goal).squaredNorm();
+  }
+  return cost;
+}
+
+}  // namespace peglab

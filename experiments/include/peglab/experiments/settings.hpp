@@ -1,0 +1,23 @@
+#pragma once
+// Resolving "key=value" settings onto the parameters of a task, a policy and a backend:
+// a bare key is a task parameter, "policy.<key>" a policy parameter and
+// "<backend>.<key>" an engine setting of that backend.
+
+#include <string>
+#include <vector>
+
+#include "peglab/core/params.hpp"
+
+namespace peglab {
+
+struct RunParams {
+  ParamSet task;
+  ParamSet policy;
+  ParamSet backend;
+  std::string backend_name;
+};
+
+/// Applies each "key=value" in order; throws InputError naming the key on any problem.
+void apply_settings(RunParams& params, const std::vector<std::string>& assignments);
+
+}  // namespace peglab

@@ -1,0 +1,17 @@
+#include "peglab/experiments/catalog.hpp"
+
+#include "peglab/backends/builtin.hpp"
+#include "peglab/policies/builtin.hpp"
+#include "peglab/tasks/peg_insertion.hpp"
+
+namespace peglab {
+
+Catalog builtin_catalog() {
+  Catalog catalog;
+  register_builtin_backends(catalog.backends);
+  catalog.tasks.add(peg_insertion_task());
+  register_builtin_policies(catalog.policies);
+  return catalog;
+}
+
+}  // namespace peglab

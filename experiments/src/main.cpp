@@ -1,0 +1,3 @@
+#include "peglab/experiments/commands.hpp"
+
+int main(int argc, char** argv) { return peglab::run_cli(argc, argv); }

@@ -1,0 +1,53 @@
+#include "peglab/policies/builtin.hpp"
+
+#include "peglab/policies/dmp.hpp"
+
+namespace peglab {
+
+void register_builtin_policies(Registry<PolicyEntry>& registry) {
+  PolicyEntry pd;
+  pd.name = "pd";
+  pd.description =
+      "PD controller a = -K (s - g) - D v on x, y and theta (seed eq. 4 without forcing)";
+  pd.params = {
+      real_param("stiffness", 1.0, 0.0, 1e6, "K, spring gain [N/m, N m/rad]"),
+      real_param("damping", 0.5, 0.0, 1e6, "D, damping gain [N s/m, N m s/rad]"),
+  };
+  pd.make = [](const ParamSet& p) -> std::unique_ptr<Policy> {
+    return std::make_unique<PdPolicy>(p.real("stiffness"), p.real("damping"));
+  };
+  registry.add(std::move(pd));
+
+  PolicyEntry dmp;
+  dmp.name = "dmp";
+  dmp.description = "DMP with one RBF basis per DOF (seed eq. 4-7); theta_* are forcing weights";
+  dmp.params = {
+      real_param("stiffness", 1.0, 0.0, 1e6, "K, spring gain [N/m, N m/rad]"),
+      real_param("damping", 0.5, 0.0, 1e6, "D, damping gain [N s/m, N m s/rad]"),
+      real_param("centre", 0.95, 0.0, 1.0, "c_0, phase at which the basis peaks"),
+      real_param("width", 2.0, 1e-6, 1e6, "h_0, basis width"),
+      real_param("final_phase", 0.01, 1e-9, 0.999, "canonical phase z at the horizon"),
+      real_param("theta_x", 0.0, -1e6, 1e6, "forcing weight on x [N/m]"),
+      real_param("theta_y", 0.0, -1e6, 1e6, "forcing weight on y [N/m]"),
+      real_param("theta_theta", 0.0, -1e6, 1e6, "forcing weight on theta [N m/rad]"),
+      integer_param("exploration", 0, 0, 2,
+                    "0 none, 1 parameter space (eq. 8), 2 action space (eq. 13)"),
+      real_param("variance", 0.001, 0.0, 1e6, "exploration noise variance Sigma (per DOF)"),
+  };
+  dmp.make = [](const ParamSet& p) -> std::unique_ptr<Policy> {
+    DmpConfig c;
+    c.stiffness = p.real("stiffness");
+    c.damping = p.real("damping");
+    c.centres = {p.real("centre")};
+    c.widths = {p.real("width")};
+    c.final_phase = p.real("final_phase");
+    c.weights = {std::vector<double>{p.real("theta_x")}, std::vector<double>{p.real("theta_y")},
+                 std::vector<double>{p.real("theta_theta")}};
+    c.exploration = static_cast<Exploration>(p.integer("exploration"));
+    c.variance = p.real("variance");
+    return std::make_unique<DmpPolicy>(c);
+  };
+  registry.add(std::move(dmp));
+}
+
+}  // namespace peglab

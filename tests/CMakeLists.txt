@@ -1,0 +1,31 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# Unit tests of the engine-free parts.
+add_executable(peglab_unit_tests
+  unit/main.cpp unit/params_test.cpp unit/registry_test.cpp unit/random_test.cpp
+  unit/dmp_test.cpp unit/peg_insertion_test.cpp)
+target_link_libraries(peglab_unit_tests PRIVATE
+  peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest)
+peglab_configure_target(peglab_unit_tests)
+doctest_discover_tests(peglab_unit_tests)
+
+# The backend conformance suite: written once, run once per built backend; every
+# case appears in ctest as <case>_<backend>.
+add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_test.cpp)
+target_link_libraries(peglab_conformance_tests PRIVATE
+  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest)
+peglab_configure_target(peglab_conformance_tests)
+foreach(engine BOX2D BULLET MUJOCO)
+  string(TOLOWER ${engine} name)
+  if(PEGLAB_WITH_${engine})
+    doctest_discover_tests(peglab_conformance_tests
+      EXTRA_ARGS --backend=${name}
+      TEST_SUFFIX _${name})
+  endif()
+endforeach()
+
+# The command line's contract: exit statuses, messages, byte-identical CSV.
+add_test(NAME cli_contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:peglab>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_out)

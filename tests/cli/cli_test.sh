@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The command line's contract (DESIGN §6): exit status 0 / 1 / 2, messages that name the
+# key and range, a CSV with a header and one row per control step, byte-identical reruns.
+set -u
+peglab="$1"
+out="$2"
+mkdir -p "$out"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+expect_status() {  # expected_status description command...
+  local want="$1" what="$2"
+  shift 2
+  "$@" >"$out/stdout" 2>"$out/stderr"
+  local got=$?
+  [ "$got" = "$want" ] || fail "$what: exit $got, expected $want ($(cat "$out/stderr"))"
+}
+expect_text() {  # file pattern description
+  grep -q -- "$2" "$1" || fail "$3: '$2' not in $(cat "$1")"
+}
+
+expect_status 0 "list" "$peglab" list
+expect_text "$out/stdout" "box2d" "list shows box2d"
+expect_text "$out/stdout" "peg_insertion" "list shows the peg task"
+
+expect_status 0 "pd rollout" "$peglab" rollout --task peg_insertion --backend box2d --out "$out/a.csv"
+expect_text "$out/stdout" "success: false" "PD alone jams"
+expect_text "$out/stdout" "final pose:" "prints the final pose"
+expect_text "$out/stdout" "cost" "prints the cost"
+head -n 1 "$out/a.csv" | grep -q '^step,time,x,y,theta,vx,vy,omega,fx,fy,torque' || fail "CSV header"
+rows=$(($(wc -l <"$out/a.csv") - 1))
+[ "$rows" = 300 ] || fail "CSV has $rows rows, expected 300"
+
+expect_status 0 "pd rollout again" "$peglab" rollout --task peg_insertion --backend box2d --out "$out/b.csv"
+cmp -s "$out/a.csv" "$out/b.csv" || fail "two identical rollouts wrote different CSV"
+
+expect_status 0 "forced rollout" "$peglab" rollout --policy dmp --set policy.theta_y=1.5
+expect_text "$out/stdout" "success: true" "the documented forcing inserts"
+
+expect_status 2 "unknown backend" "$peglab" rollout --task peg_insertion --backend nosuch
+expect_text "$out/stderr" "known backends: box2d" "unknown backend lists the known ones"
+expect_status 2 "unknown task" "$peglab" rollout --task nosuch
+expect_text "$out/stderr" "known tasks: peg_insertion" "unknown task lists the known ones"
+expect_status 2 "unknown key" "$peglab" rollout --set no_such_key=1
+expect_text "$out/stderr" "no_such_key" "unknown key is named"
+expect_status 2 "out of range" "$peglab" rollout --set slot_width=1000
+expect_text "$out/stderr" "slot_width" "out-of-range key is named"
+expect_text "$out/stderr" "\[0.1, 20\]" "out-of-range message gives the range"
+expect_status 2 "not a number" "$peglab" rollout --set horizon=abc
+expect_status 2 "unknown policy key" "$peglab" rollout --policy dmp --set policy.nope=1
+expect_status 2 "bad usage" "$peglab" rollout --no-such-flag
+expect_status 2 "no subcommand" "$peglab"
+expect_status 0 "help" "$peglab" rollout --help
+expect_status 1 "unwritable output" "$peglab" rollout --out /nonexistent-dir/x.csv
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures CLI contract check(s) failed"
+  exit 1
+fi
+echo "CLI contract: all checks passed"
