@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <limits>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
@@ -47,70 +47,194 @@ struct RolloutArgs {
   std::uint64_t seed = 0;
 };
 
-void write_trajectory_csv(const std::string& path, const Trajectory& tr, const EpisodeSpec& ep,
-                          const std::vector<std::string>& record_fields) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw RunError("cannot write '" + path + "'");
-  std::string header = "step,time,x,y,theta,vx,vy,omega,fx,fy,torque,contacts,max_penetration";
-  for (const std::string& field : record_fields) header += "," + field;
-  fmt::print(f, "{}\n", header);
+struct CompareArgs {
+  std::string task = "peg_insertion";
+  std::vector<std::string> backends;  // empty: every built backend
+  std::string policy = "pd";
+  std::vector<std::string> sets;
+  std::string out;
+  std::uint64_t seed = 0;
+  int repeats = 3;
+};
+
+constexpr const char* kTrajectoryColumns =
+    "step,time,x,y,theta,vx,vy,omega,fx,fy,torque,contacts,max_penetration";
+
+// One row per control step; prefix (e.g. "box2d,") starts every row when not empty.
+void write_trajectory_rows(std::FILE* f, const std::string& prefix, const Trajectory& tr,
+                           const EpisodeSpec& ep) {
   for (int t = 0; t < tr.steps; ++t) {
     const auto ti = static_cast<std::size_t>(t);
     const State& s = tr.states[ti];
     const Action& a = tr.actions[ti];
-    fmt::print(f, "{},{},{},{},{},{},{},{},{},{},{},{},{}", t, t * ep.control_period, s[0], s[1],
-               s[2], s[3], s[4], s[5], a[0], a[1], a[2], tr.contacts[ti].count,
+    fmt::print(f, "{}{},{},{},{},{},{},{},{},{},{},{},{},{}", prefix, t, t * ep.control_period,
+               s[0], s[1], s[2], s[3], s[4], s[5], a[0], a[1], a[2], tr.contacts[ti].count,
                tr.contacts[ti].max_penetration);
     const double* r = tr.record(t);
     for (int k = 0; k < tr.record_width; ++k) fmt::print(f, ",{}", r[k]);
     fmt::print(f, "\n");
   }
+}
+
+std::FILE* open_for_writing(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw RunError("cannot write '" + path + "'");
+  return f;
+}
+
+void close_written(std::FILE* f, const std::string& path) {
   if (std::fclose(f) != 0) throw RunError("cannot write '" + path + "'");
+}
+
+std::string header_with(const std::string& first, const std::vector<std::string>& fields) {
+  std::string header = first + kTrajectoryColumns;
+  for (const std::string& field : fields) header += "," + field;
+  return header;
+}
+
+struct EpisodeOutcome {
+  Trajectory trajectory;
+  bool success = false;
+  double cost = 0.0;
+  int max_contacts = 0;
+  double max_penetration = 0.0;
+  double seconds_per_physics_step = 0.0;  // fastest of the repeats
+  std::vector<std::string> record_fields;
+};
+
+// Runs the same episode `repeats` times on one world (reset each time); keeps the first
+// trajectory and the fastest wall time. Every repeat must be identical (exact reset).
+EpisodeOutcome run_episode(const Task& task, const PolicyEntry& policy_entry,
+                           const ParamSet& policy_params, const BackendEntry& backend,
+                           const ParamSet& settings, std::uint64_t seed, int repeats) {
+  RolloutRunner runner(backend.create(settings), task);
+  EpisodeOutcome out;
+  const EpisodeSpec& ep = task.episode();
+  double best = std::numeric_limits<double>::infinity();
+  Trajectory scratch;
+  for (int r = 0; r < repeats; ++r) {
+    const std::unique_ptr<Policy> policy = policy_entry.make(policy_params);
+    RandomStream rng(StreamKey{seed, 0, 0, 0});
+    Trajectory& tr = r == 0 ? out.trajectory : scratch;
+    const auto start = std::chrono::steady_clock::now();
+    runner.run(*policy, rng, tr);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::min(best, seconds / (tr.steps * ep.substeps));
+    if (r == 0) out.record_fields = policy->record_fields();
+  }
+  const Trajectory& tr = out.trajectory;
+  out.seconds_per_physics_step = best;
+  out.success = !tr.diverged && task.success(tr.final_state());
+  out.cost = squared_distance_cost(tr, ep.goal);
+  for (int t = 0; t < tr.steps; ++t) {
+    const ContactSummary& c = tr.contacts[static_cast<std::size_t>(t)];
+    out.max_contacts = std::max(out.max_contacts, c.count);
+    out.max_penetration = std::max(out.max_penetration, c.max_penetration);
+  }
+  return out;
 }
 
 int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
   const TaskEntry& task_entry = catalog.tasks.at(args.task);
   const BackendEntry& backend_entry = catalog.backends.at(args.backend);
   const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  RunParams params{task_entry.default_params(), policy_entry.default_params(),
-                   backend_entry.default_settings(), backend_entry.name};
+  RunParams params{task_entry.default_params(),
+                   policy_entry.default_params(),
+                   {{backend_entry.name, backend_entry.default_settings()}}};
   apply_settings(params, args.sets);
 
   const std::unique_ptr<Task> task = task_entry.make(params.task);
-  const std::unique_ptr<Policy> policy = policy_entry.make(params.policy);
-  RolloutRunner runner(backend_entry.create(params.backend), *task);
-  RandomStream rng(StreamKey{args.seed, 0, 0, 0});
-  Trajectory tr;
-  const auto start = std::chrono::steady_clock::now();
-  runner.run(*policy, rng, tr);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
+  const EpisodeOutcome o = run_episode(*task, policy_entry, params.policy, backend_entry,
+                                       params.backend(backend_entry.name), args.seed, 1);
   const EpisodeSpec& ep = task->episode();
+  const Trajectory& tr = o.trajectory;
   const State& s = tr.final_state();
-  int max_contacts = 0;
-  double max_penetration = 0.0;
-  for (int t = 0; t < tr.steps; ++t) {
-    max_contacts = std::max(max_contacts, tr.contacts[static_cast<std::size_t>(t)].count);
-    max_penetration =
-        std::max(max_penetration, tr.contacts[static_cast<std::size_t>(t)].max_penetration);
-  }
   fmt::print("task {} on {} with policy {}: {} control steps of {} s, {} substeps each\n",
              task_entry.name, backend_entry.name, policy_entry.name, tr.steps, ep.control_period,
              ep.substeps);
   fmt::print("final pose: x {:.4f} m, y {:.4f} m, theta {:.4f} rad\n", s[0], s[1], s[2]);
   fmt::print("goal distance: {:.4f}\n", task->pose_distance(s));
-  fmt::print("cost (seed eq. 3, sum_t ||s_t - g||^2): {:.6g}\n",
-             squared_distance_cost(tr, ep.goal));
-  fmt::print("contacts: at most {} points, deepest penetration {:.4g} m\n", max_contacts,
-             max_penetration);
-  fmt::print("wall time: {:.3f} ms ({:.3f} us per physics step)\n", seconds * 1e3,
-             seconds * 1e6 / (tr.steps * ep.substeps));
+  fmt::print("cost (seed eq. 3, sum_t ||s_t - g||^2): {:.6g}\n", o.cost);
+  fmt::print("contacts: at most {} points, deepest penetration {:.4g} m\n", o.max_contacts,
+             o.max_penetration);
+  fmt::print("wall time: {:.3f} us per physics step\n", o.seconds_per_physics_step * 1e6);
   if (tr.diverged) fmt::print("diverged: true (after control step {})\n", tr.diverged_at);
-  fmt::print("success: {}\n", !tr.diverged && task->success(s));
+  fmt::print("success: {}\n", o.success);
   if (!args.out.empty()) {
-    write_trajectory_csv(args.out, tr, ep, policy->record_fields());
+    std::FILE* f = open_for_writing(args.out);
+    fmt::print(f, "{}\n", header_with("", o.record_fields));
+    write_trajectory_rows(f, "", tr, ep);
+    close_written(f, args.out);
     fmt::print("trajectory: {}\n", args.out);
+  }
+  return 0;
+}
+
+int run_compare(const Catalog& catalog, const CompareArgs& args) {
+  const TaskEntry& task_entry = catalog.tasks.at(args.task);
+  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
+  std::vector<const BackendEntry*> backends;
+  if (args.backends.empty()) {
+    for (const BackendEntry& b : catalog.backends.entries()) {
+      if (b.built) backends.push_back(&b);
+    }
+  } else {
+    for (const std::string& name : args.backends) backends.push_back(&catalog.backends.at(name));
+  }
+  if (backends.empty()) throw InputError("--backends: no backend to compare");
+  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
+  for (const BackendEntry* b : backends) {
+    if (!b->built) b->create();  // throws the "not built" message
+    params.backends.emplace_back(b->name, b->default_settings());
+  }
+  apply_settings(params, args.sets);
+  const std::unique_ptr<Task> task = task_entry.make(params.task);
+  const EpisodeSpec& ep = task->episode();
+
+  std::vector<EpisodeOutcome> outcomes;
+  for (const BackendEntry* b : backends) {
+    outcomes.push_back(run_episode(*task, policy_entry, params.policy, *b, params.backend(b->name),
+                                   args.seed, args.repeats));
+  }
+
+  fmt::print("task {} with policy {}: {} control steps of {} s, {} substeps each\n",
+             task_entry.name, policy_entry.name, ep.horizon, ep.control_period, ep.substeps);
+  fmt::print("{:<8} {:>9} {:>9} {:>9} {:>8} {:>11} {:>8} {:>11} {:>9} {:>9} {:>9} {:>9}\n",
+             "backend", "x [m]", "y [m]", "theta", "success", "cost", "contacts", "max pen [m]",
+             "us/step", "max |dx|", "max |dy|", "max |dth|");
+  const Trajectory& reference = outcomes.front().trajectory;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const EpisodeOutcome& o = outcomes[i];
+    const State& s = o.trajectory.final_state();
+    double dx = 0.0, dy = 0.0, dth = 0.0;
+    const int common = std::min(reference.steps, o.trajectory.steps);
+    for (int t = 0; t <= common; ++t) {
+      const auto ti = static_cast<std::size_t>(t);
+      const State d = o.trajectory.states[ti] - reference.states[ti];
+      dx = std::max(dx, std::abs(d[0]));
+      dy = std::max(dy, std::abs(d[1]));
+      dth = std::max(dth, std::abs(d[2]));
+    }
+    fmt::print(
+        "{:<8} {:>9.4f} {:>9.4f} {:>9.4f} {:>8} {:>11.6g} {:>8} {:>11.3g} {:>9.3f} {:>9.3g} "
+        "{:>9.3g} {:>9.3g}{}\n",
+        backends[i]->name, s[0], s[1], s[2], o.success ? "true" : "false", o.cost, o.max_contacts,
+        o.max_penetration, o.seconds_per_physics_step * 1e6, dx, dy, dth,
+        o.trajectory.diverged ? "  (diverged)" : "");
+  }
+  fmt::print(
+      "contacts: most contact points at once; us/step: fastest of {} runs; "
+      "max |d*|: largest difference from {} over the episode\n",
+      args.repeats, backends.front()->name);
+  if (!args.out.empty()) {
+    std::FILE* f = open_for_writing(args.out);
+    fmt::print(f, "{}\n", header_with("backend,", outcomes.front().record_fields));
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      write_trajectory_rows(f, backends[i]->name + ",", outcomes[i].trajectory, ep);
+    }
+    close_written(f, args.out);
+    fmt::print("trajectories: {}\n", args.out);
   }
   return 0;
 }
@@ -137,6 +261,24 @@ int run_cli(int argc, char** argv) {
                       "write the trajectory as CSV: one row per control step t with the state "
                       "at its start, the action, and the contacts at its end");
 
+  CompareArgs compare_args;
+  CLI::App* compare =
+      app.add_subcommand("compare", "run the same episode on several backends, side by side");
+  compare->add_option("--task", compare_args.task, "task name")->capture_default_str();
+  compare
+      ->add_option("--backends", compare_args.backends,
+                   "comma-separated backends (default: every built backend)")
+      ->delimiter(',');
+  compare->add_option("--policy", compare_args.policy, "policy name")->capture_default_str();
+  compare->add_option("--set", compare_args.sets, kSetHelp)->allow_extra_args(false);
+  compare->add_option("--seed", compare_args.seed, "seed of the rollouts' random stream")
+      ->capture_default_str();
+  compare->add_option("--repeats", compare_args.repeats, "runs per backend for the wall time")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  compare->add_option("--out", compare_args.out,
+                      "write every trajectory to one CSV with a leading backend column");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -155,6 +297,7 @@ int run_cli(int argc, char** argv) {
       return 0;
     }
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
+    if (compare->parsed()) return run_compare(catalog, compare_args);
   } catch (const InputError& e) {
     fmt::print(stderr, "peglab: error: {}\n", e.what());
     return 2;

@@ -4,6 +4,13 @@
 
 namespace peglab {
 
+const ParamSet& RunParams::backend(const std::string& name) const {
+  for (const auto& [backend_name, settings] : backends) {
+    if (backend_name == name) return settings;
+  }
+  throw RunError("no settings for backend '" + name + "'");
+}
+
 void apply_settings(RunParams& params, const std::vector<std::string>& assignments) {
   for (const std::string& assignment : assignments) {
     const auto eq = assignment.find('=');
@@ -21,11 +28,20 @@ void apply_settings(RunParams& params, const std::vector<std::string>& assignmen
     const std::string name = key.substr(dot + 1);
     if (scope == "policy") {
       params.policy.set_from_string(name, value);
-    } else if (scope == params.backend_name) {
-      params.backend.set_from_string(name, value);
-    } else {
-      throw InputError("--set '" + key + "': the prefix must be 'policy' or the backend in use ('" +
-                       params.backend_name + "'); task parameters take no prefix");
+      continue;
+    }
+    bool found = false;
+    std::string in_use;
+    for (auto& [backend_name, settings] : params.backends) {
+      in_use += (in_use.empty() ? "" : ", ") + backend_name;
+      if (backend_name == scope) {
+        settings.set_from_string(name, value);
+        found = true;
+      }
+    }
+    if (!found) {
+      throw InputError("--set '" + key + "': the prefix must be 'policy' or a backend in use (" +
+                       in_use + "); task parameters take no prefix");
     }
   }
 }

@@ -53,6 +53,15 @@ expect_status 2 "no subcommand" "$peglab"
 expect_status 0 "help" "$peglab" rollout --help
 expect_status 1 "unwritable output" "$peglab" rollout --out /nonexistent-dir/x.csv
 
+expect_status 0 "compare" "$peglab" compare --task peg_insertion --backends box2d --out "$out/cmp.csv"
+expect_text "$out/stdout" "max |dx|" "compare prints the difference columns"
+head -n 1 "$out/cmp.csv" | grep -q '^backend,step,time,x' || fail "compare CSV header"
+rows=$(grep -c '^box2d,' "$out/cmp.csv")
+[ "$rows" = 300 ] || fail "compare CSV has $rows box2d rows, expected 300"
+expect_status 2 "compare unknown backend" "$peglab" compare --backends box2d,nosuch
+expect_text "$out/stderr" "unknown backend 'nosuch'" "compare names the unknown backend"
+expect_status 2 "compare bad prefix" "$peglab" compare --backends box2d --set nosuch.key=1
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures CLI contract check(s) failed"
   exit 1

@@ -1,9 +1,10 @@
 #pragma once
-// Resolving "key=value" settings onto the parameters of a task, a policy and a backend:
+// Resolving "key=value" settings onto the parameters of a task, a policy and backends:
 // a bare key is a task parameter, "policy.<key>" a policy parameter and
 // "<backend>.<key>" an engine setting of that backend.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "peglab/core/params.hpp"
@@ -13,8 +14,10 @@ namespace peglab {
 struct RunParams {
   ParamSet task;
   ParamSet policy;
-  ParamSet backend;
-  std::string backend_name;
+  /// (backend name, its engine settings), one per backend in use
+  std::vector<std::pair<std::string, ParamSet>> backends;
+
+  const ParamSet& backend(const std::string& name) const;
 };
 
 /// Applies each "key=value" in order; throws InputError naming the key on any problem.
