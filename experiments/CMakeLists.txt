@@ -1,12 +1,16 @@
 # peglab::experiments - the command implementations behind the `peglab` executable.
 find_package(CLI11 REQUIRED CONFIG)
 
-add_library(peglab_experiments src/catalog.cpp src/settings.cpp src/commands.cpp)
+find_package(tomlplusplus REQUIRED CONFIG)
+
+add_library(peglab_experiments
+  src/catalog.cpp src/settings.cpp src/experiment_file.cpp src/commands.cpp)
 add_library(peglab::experiments ALIAS peglab_experiments)
 target_include_directories(peglab_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_experiments
   PUBLIC peglab::core
-  PRIVATE peglab::backends peglab::task_peg_insertion peglab::policies fmt::fmt CLI11::CLI11)
+  PRIVATE peglab::backends peglab::task_peg_insertion peglab::policies fmt::fmt CLI11::CLI11
+          tomlplusplus::tomlplusplus)
 peglab_configure_target(peglab_experiments)
 
 add_executable(peglab src/main.cpp)

@@ -1,0 +1,63 @@
+#pragma once
+// Experiment files (TOML). Every key is checked: an unknown key, a value of the wrong
+// type or out of range is an InputError whose message starts "<file>:<line>: " and
+// names the key, before anything runs.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "peglab/core/params.hpp"
+
+namespace peglab {
+
+class ExperimentFile {
+ public:
+  /// Parses path; a syntax error is an InputError with the file and line.
+  static ExperimentFile load(const std::string& path);
+  /// Parses text as if it were the file called path (for tests).
+  static ExperimentFile parse(const std::string& text, const std::string& path);
+
+  ExperimentFile(ExperimentFile&&) noexcept;
+  ExperimentFile& operator=(ExperimentFile&&) noexcept;
+  ~ExperimentFile();
+
+  const std::string& path() const { return path_; }
+
+  /// Whether a table (dotted names for nested tables: "learner.pi2") is present.
+  bool has_table(const std::string& table) const;
+  /// Names of the sub-tables of a table ("" for the top level), in file order.
+  std::vector<std::string> subtables(const std::string& table) const;
+  /// Fails on any key of the table (not a sub-table) that is not in allowed.
+  void require_keys_in(const std::string& table, const std::vector<std::string>& allowed) const;
+  /// Fails on any sub-table of table not in allowed.
+  void require_subtables_in(const std::string& table,
+                            const std::vector<std::string>& allowed) const;
+
+  std::optional<std::string> string(const std::string& table, const std::string& key) const;
+  std::optional<std::int64_t> integer(const std::string& table, const std::string& key) const;
+  /// A string or an array of strings.
+  std::optional<std::vector<std::string>> strings(const std::string& table,
+                                                  const std::string& key) const;
+  /// An integer or an array of integers.
+  std::optional<std::vector<std::int64_t>> integers(const std::string& table,
+                                                    const std::string& key) const;
+
+  /// Sets every scalar key of table onto params (numbers and booleans); a key params
+  /// does not know, a wrong type or a value out of range is an InputError naming the
+  /// file, line and key. Sub-tables are left alone.
+  void apply(const std::string& table, ParamSet& params) const;
+
+  /// "<file>:<line>: " for a key of a table (or the table itself when key is empty).
+  std::string where(const std::string& table, const std::string& key) const;
+
+ private:
+  struct Impl;
+  ExperimentFile(std::string path, std::unique_ptr<Impl> impl);
+  std::string path_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace peglab

@@ -1,0 +1,208 @@
+#include "peglab/experiments/experiment_file.hpp"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "peglab/core/errors.hpp"
+
+namespace peglab {
+
+struct ExperimentFile::Impl {
+  toml::table root;
+};
+
+ExperimentFile::ExperimentFile(std::string path, std::unique_ptr<Impl> impl)
+    : path_(std::move(path)), impl_(std::move(impl)) {}
+ExperimentFile::ExperimentFile(ExperimentFile&&) noexcept = default;
+ExperimentFile& ExperimentFile::operator=(ExperimentFile&&) noexcept = default;
+ExperimentFile::~ExperimentFile() = default;
+
+ExperimentFile ExperimentFile::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the experiment file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path);
+}
+
+ExperimentFile ExperimentFile::parse(const std::string& text, const std::string& path) {
+  auto impl = std::make_unique<Impl>();
+  try {
+    impl->root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+  }
+  return ExperimentFile(path, std::move(impl));
+}
+
+namespace {
+
+const toml::table* find_table(const toml::table& root, const std::string& dotted) {
+  if (dotted.empty()) return &root;
+  const toml::table* t = &root;
+  std::size_t start = 0;
+  while (t != nullptr) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string part = dotted.substr(start, dot - start);
+    t = t->get_as<toml::table>(part);
+    if (dot == std::string::npos) return t;
+    start = dot + 1;
+  }
+  return nullptr;
+}
+
+std::string qualified(const std::string& table, const std::string& key) {
+  return table.empty() ? key : table + "." + key;
+}
+
+}  // namespace
+
+std::string ExperimentFile::where(const std::string& table, const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  std::uint32_t line = 0;
+  if (t != nullptr) {
+    if (!key.empty()) {
+      if (const toml::node* n = t->get(key)) line = n->source().begin.line;
+    } else {
+      line = t->source().begin.line;
+    }
+  }
+  return line > 0 ? fmt::format("{}:{}: ", path_, line) : path_ + ": ";
+}
+
+bool ExperimentFile::has_table(const std::string& table) const {
+  return find_table(impl_->root, table) != nullptr;
+}
+
+std::vector<std::string> ExperimentFile::subtables(const std::string& table) const {
+  std::vector<std::string> names;
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr) return names;
+  std::vector<std::pair<std::uint32_t, std::string>> ordered;
+  for (const auto& [key, node] : *t) {
+    if (node.is_table()) ordered.emplace_back(node.source().begin.line, std::string(key.str()));
+  }
+  std::sort(ordered.begin(), ordered.end());
+  for (auto& [line, name] : ordered) names.push_back(std::move(name));
+  return names;
+}
+
+void ExperimentFile::require_keys_in(const std::string& table,
+                                     const std::vector<std::string>& allowed) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr) return;
+  for (const auto& [key, node] : *t) {
+    if (node.is_table()) continue;
+    const std::string name(key.str());
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string known;
+      for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      throw InputError(fmt::format("{}unknown key '{}' in [{}]; known keys: {}", where(table, name),
+                                   name, table, known));
+    }
+  }
+}
+
+void ExperimentFile::require_subtables_in(const std::string& table,
+                                          const std::vector<std::string>& allowed) const {
+  for (const std::string& name : subtables(table)) {
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string known;
+      for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      throw InputError(fmt::format("{}unknown table [{}]; known: {}",
+                                   where(qualified(table, name), ""), qualified(table, name),
+                                   known));
+    }
+  }
+}
+
+std::optional<std::string> ExperimentFile::string(const std::string& table,
+                                                  const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  if (auto v = t->get_as<std::string>(key)) return v->get();
+  throw InputError(
+      fmt::format("{}'{}' must be a string", where(table, key), qualified(table, key)));
+}
+
+std::optional<std::int64_t> ExperimentFile::integer(const std::string& table,
+                                                    const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  if (auto v = t->get_as<std::int64_t>(key)) return v->get();
+  throw InputError(
+      fmt::format("{}'{}' must be an integer", where(table, key), qualified(table, key)));
+}
+
+std::optional<std::vector<std::string>> ExperimentFile::strings(const std::string& table,
+                                                                const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  if (auto v = t->get_as<std::string>(key)) return std::vector<std::string>{v->get()};
+  if (auto arr = t->get_as<toml::array>(key)) {
+    std::vector<std::string> out;
+    for (const toml::node& n : *arr) {
+      auto s = n.as_string();
+      if (s == nullptr) break;
+      out.push_back(s->get());
+    }
+    if (out.size() == arr->size() && !out.empty()) return out;
+  }
+  throw InputError(fmt::format("{}'{}' must be a string or a non-empty array of strings",
+                               where(table, key), qualified(table, key)));
+}
+
+std::optional<std::vector<std::int64_t>> ExperimentFile::integers(const std::string& table,
+                                                                  const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  if (auto v = t->get_as<std::int64_t>(key)) return std::vector<std::int64_t>{v->get()};
+  if (auto arr = t->get_as<toml::array>(key)) {
+    std::vector<std::int64_t> out;
+    for (const toml::node& n : *arr) {
+      auto i = n.as_integer();
+      if (i == nullptr) break;
+      out.push_back(i->get());
+    }
+    if (out.size() == arr->size() && !out.empty()) return out;
+  }
+  throw InputError(fmt::format("{}'{}' must be an integer or a non-empty array of integers",
+                               where(table, key), qualified(table, key)));
+}
+
+void ExperimentFile::apply(const std::string& table, ParamSet& params) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr) return;
+  for (const auto& [key, node] : *t) {
+    if (node.is_table()) continue;
+    const std::string name(key.str());
+    const std::string at = where(table, name);
+    if (!params.has(name)) {
+      std::string known;
+      for (const ParamSpec& s : params.specs()) known += (known.empty() ? "" : ", ") + s.name;
+      throw InputError(fmt::format("{}unknown key '{}' in [{}] for {}; known keys: {}", at, name,
+                                   table, params.owner(), known));
+    }
+    double value = 0.0;
+    if (auto b = node.as_boolean()) {
+      value = b->get() ? 1.0 : 0.0;
+    } else if (auto i = node.as_integer()) {
+      value = static_cast<double>(i->get());
+    } else if (auto f = node.as_floating_point()) {
+      value = f->get();
+    } else {
+      throw InputError(fmt::format("{}'{}' must be a number or a boolean", at, name));
+    }
+    try {
+      params.set(name, value);
+    } catch (const InputError& e) {
+      throw InputError(at + e.what());
+    }
+  }
+}
+
+}  // namespace peglab

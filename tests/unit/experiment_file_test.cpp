@@ -1,0 +1,90 @@
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+
+namespace peglab {
+namespace {
+
+std::string error_of(auto&& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+ParamSet task_params() {
+  return ParamSet("task 'demo'", {real_param("slot_width", 1.1, 0.1, 20.0, "[m]"),
+                                  integer_param("horizon", 300, 1, 1000, "steps")});
+}
+
+const char* kFile =
+    "[experiment]\n"
+    "task = \"peg_insertion\"\n"
+    "seeds = [1, 2, 3]\n"
+    "\n"
+    "[task]\n"
+    "slot_width = 1.2\n"
+    "horizon = 200\n";
+
+}  // namespace
+
+TEST_CASE("experiment_file_reads_strings_integers_and_parameters") {
+  const ExperimentFile f = ExperimentFile::parse(kFile, "demo.toml");
+  CHECK(f.string("experiment", "task") == "peg_insertion");
+  CHECK(f.integers("experiment", "seeds") == std::vector<std::int64_t>{1, 2, 3});
+  CHECK_FALSE(f.string("experiment", "absent").has_value());
+  ParamSet p = task_params();
+  f.apply("task", p);
+  CHECK(p.real("slot_width") == 1.2);
+  CHECK(p.integer("horizon") == 200);
+}
+
+TEST_CASE("experiment_file_unknown_key_names_file_line_and_key") {
+  const ExperimentFile f =
+      ExperimentFile::parse("[task]\nslot_width = 1.2\nslot_widht = 1.3\n", "bad.toml");
+  ParamSet p = task_params();
+  const std::string msg = error_of([&] { f.apply("task", p); });
+  CHECK(msg.rfind("bad.toml:3: ", 0) == 0);
+  CHECK(msg.find("slot_widht") != std::string::npos);
+}
+
+TEST_CASE("experiment_file_out_of_range_and_wrong_type_name_file_line_and_key") {
+  ParamSet p = task_params();
+  const ExperimentFile range = ExperimentFile::parse("[task]\n\nhorizon = 5000\n", "r.toml");
+  const std::string msg = error_of([&] { range.apply("task", p); });
+  CHECK(msg.rfind("r.toml:3: ", 0) == 0);
+  CHECK(msg.find("horizon") != std::string::npos);
+  CHECK(msg.find("[1, 1000]") != std::string::npos);
+  const ExperimentFile type = ExperimentFile::parse("[task]\nhorizon = \"long\"\n", "t.toml");
+  CHECK(error_of([&] { type.apply("task", p); }).rfind("t.toml:2: ", 0) == 0);
+  const ExperimentFile task = ExperimentFile::parse("[experiment]\ntask = 3\n", "s.toml");
+  CHECK(error_of([&] { (void)task.string("experiment", "task"); }).rfind("s.toml:2: ", 0) == 0);
+}
+
+TEST_CASE("experiment_file_syntax_error_names_the_line") {
+  const std::string msg =
+      error_of([] { (void)ExperimentFile::parse("[task]\nslot_width = = 1\n", "syn.toml"); });
+  CHECK(msg.rfind("syn.toml:2: ", 0) == 0);
+}
+
+TEST_CASE("experiment_file_rejects_unknown_keys_and_tables") {
+  const ExperimentFile f =
+      ExperimentFile::parse("[experiment]\ntask = \"a\"\ncolour = \"red\"\n[extra]\n", "k.toml");
+  const std::string msg = error_of([&] { f.require_keys_in("experiment", {"task"}); });
+  CHECK(msg.rfind("k.toml:3: ", 0) == 0);
+  CHECK(msg.find("colour") != std::string::npos);
+  const std::string tables = error_of([&] { f.require_subtables_in("", {"experiment"}); });
+  CHECK(tables.rfind("k.toml:4: ", 0) == 0);
+  CHECK(tables.find("extra") != std::string::npos);
+}
+
+TEST_CASE("experiment_file_missing_file_is_an_input_error") {
+  CHECK_THROWS_AS(ExperimentFile::load("/nonexistent/x.toml"), InputError);
+}
+
+}  // namespace peglab
