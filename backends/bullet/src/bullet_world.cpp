@@ -119,8 +119,9 @@ struct Engine {
     dispatcher = std::make_unique<btCollisionDispatcher>(&configuration);
     // Bullet's breaking threshold (gContactBreakingThreshold, 0.02 m) as is, rather than
     // scaled by each shape's bounding radius, which the z thickness would inflate.
-    dispatcher->setDispatcherFlags(dispatcher->getDispatcherFlags() &
-                                   ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
+    dispatcher->setDispatcherFlags(
+        dispatcher->getDispatcherFlags() &
+        ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
@@ -171,8 +172,8 @@ class BulletWorld final : public World {
   BodyId add_body(const BodyDef& def) override {
     validate(def);
     const BoxShape& s = def.shape;
-    auto shape = std::make_unique<btBoxShape>(
-        btVector3(s.half_width, s.half_height, z_half_thickness(s)));
+    auto shape =
+        std::make_unique<btBoxShape>(btVector3(s.half_width, s.half_height, z_half_thickness(s)));
     defs_.push_back(def);
     shapes_.push_back(std::move(shape));
     headings_.emplace_back();
@@ -227,25 +228,25 @@ class BulletWorld final : public World {
   void contacts(std::vector<ContactPoint>& out) const override {
     out.clear();
     std::size_t first = 0;  // index in out of the current manifold's first planar point
-    for_each_contact([&out, &first](BodyId a, BodyId b, const PlanarPoint& p, int planar,
-                                    bool merged) {
-      if (merged) {
-        // the other z copy of a planar point already reported
-        ContactPoint& same = out[first + static_cast<std::size_t>(planar)];
-        same.normal_impulse += p.impulse;
-        same.penetration = std::max(same.penetration, p.penetration);
-        return;
-      }
-      if (planar == 0) first = out.size();
-      ContactPoint c;
-      c.body_a = a;
-      c.body_b = b;
-      c.point = p.point;
-      c.normal = p.normal;
-      c.normal_impulse = p.impulse;
-      c.penetration = p.penetration;
-      out.push_back(c);
-    });
+    for_each_contact(
+        [&out, &first](BodyId a, BodyId b, const PlanarPoint& p, int planar, bool merged) {
+          if (merged) {
+            // the other z copy of a planar point already reported
+            ContactPoint& same = out[first + static_cast<std::size_t>(planar)];
+            same.normal_impulse += p.impulse;
+            same.penetration = std::max(same.penetration, p.penetration);
+            return;
+          }
+          if (planar == 0) first = out.size();
+          ContactPoint c;
+          c.body_a = a;
+          c.body_b = b;
+          c.point = p.point;
+          c.normal = p.normal;
+          c.normal_impulse = p.impulse;
+          c.penetration = p.penetration;
+          out.push_back(c);
+        });
   }
 
   void reset() override { rebuild(); }
