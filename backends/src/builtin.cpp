@@ -13,8 +13,8 @@
 namespace peglab {
 namespace {
 
-BackendEntry not_built(std::string name, std::string description, std::string package,
-                       std::string option) {
+[[maybe_unused]] BackendEntry not_built(std::string name, std::string description,
+                                        std::string package, std::string option) {
   BackendEntry e;
   e.name = std::move(name);
   e.description = std::move(description) + " [not built]";
