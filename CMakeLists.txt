@@ -28,6 +28,7 @@ add_subdirectory(core)
 add_subdirectory(backends)
 add_subdirectory(tasks/peg_insertion)
 add_subdirectory(policies)
+add_subdirectory(learners)
 add_subdirectory(experiments)
 
 if(PEGLAB_BUILD_TESTS)

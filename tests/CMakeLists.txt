@@ -29,3 +29,4 @@ endforeach()
 add_test(NAME cli_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:peglab>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+add_subdirectory(learners)

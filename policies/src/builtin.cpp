@@ -1,8 +1,23 @@
 #include "peglab/policies/builtin.hpp"
 
 #include "peglab/policies/dmp.hpp"
+#include "peglab/policies/linear_gaussian.hpp"
 
 namespace peglab {
+
+DmpConfig dmp_config_from(const ParamSet& p) {
+  DmpConfig c;
+  c.stiffness = p.real("stiffness");
+  c.damping = p.real("damping");
+  c.centres = {p.real("centre")};
+  c.widths = {p.real("width")};
+  c.final_phase = p.real("final_phase");
+  c.weights = {std::vector<double>{p.real("theta_x")}, std::vector<double>{p.real("theta_y")},
+               std::vector<double>{p.real("theta_theta")}};
+  c.exploration = static_cast<Exploration>(p.integer("exploration"));
+  c.variance = p.real("variance");
+  return c;
+}
 
 void register_builtin_policies(Registry<PolicyEntry>& registry) {
   PolicyEntry pd;
@@ -35,19 +50,10 @@ void register_builtin_policies(Registry<PolicyEntry>& registry) {
       real_param("variance", 0.001, 0.0, 1e6, "exploration noise variance Sigma (per DOF)"),
   };
   dmp.make = [](const ParamSet& p) -> std::unique_ptr<Policy> {
-    DmpConfig c;
-    c.stiffness = p.real("stiffness");
-    c.damping = p.real("damping");
-    c.centres = {p.real("centre")};
-    c.widths = {p.real("width")};
-    c.final_phase = p.real("final_phase");
-    c.weights = {std::vector<double>{p.real("theta_x")}, std::vector<double>{p.real("theta_y")},
-                 std::vector<double>{p.real("theta_theta")}};
-    c.exploration = static_cast<Exploration>(p.integer("exploration"));
-    c.variance = p.real("variance");
-    return std::make_unique<DmpPolicy>(c);
+    return std::make_unique<DmpPolicy>(dmp_config_from(p));
   };
   registry.add(std::move(dmp));
+  registry.add(linear_gaussian_policy_entry());
 }
 
 }  // namespace peglab

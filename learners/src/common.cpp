@@ -1,0 +1,57 @@
+#include "common.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "peglab/core/errors.hpp"
+
+namespace peglab {
+
+bool usable(const RolloutSample& sample) { return !sample.diverged && std::isfinite(sample.cost); }
+
+namespace detail {
+
+void check_parameters(std::string_view learner, const Eigen::VectorXd& theta,
+                      Eigen::Index expected_size) {
+  if (theta.size() == 0) throw InputError(fmt::format("learner '{}': theta is empty", learner));
+  if (expected_size >= 0 && theta.size() != expected_size) {
+    throw InputError(fmt::format("learner '{}': expected {} parameters, got {}", learner,
+                                 expected_size, theta.size()));
+  }
+  if (!theta.allFinite()) {
+    throw InputError(fmt::format("learner '{}': parameters must be finite", learner));
+  }
+}
+
+void check_batch_size(std::string_view learner, std::size_t got, std::size_t expected) {
+  if (got != expected) {
+    throw RunError(
+        fmt::format("learner '{}': tell() got {} samples, ask() gave {}", learner, got, expected));
+  }
+}
+
+void add_message(UpdateInfo& info, const std::string& sentence) {
+  if (!info.message.empty()) info.message += "; ";
+  info.message += sentence;
+}
+
+void apply_update(Eigen::VectorXd& theta, const Eigen::VectorXd& update, UpdateInfo& info) {
+  info.update = Eigen::VectorXd::Zero(theta.size());
+  info.updated = false;
+  if (!update.allFinite()) {
+    add_message(info, "the update is not finite (overflow?); theta is unchanged");
+    return;
+  }
+  const Eigen::VectorXd next = theta + update;
+  if (!next.allFinite()) {
+    add_message(info, "theta + update is not finite; theta is unchanged");
+    return;
+  }
+  info.update = next - theta;
+  info.updated = true;
+  theta = next;
+}
+
+}  // namespace detail
+}  // namespace peglab

@@ -1,0 +1,54 @@
+#include <doctest/doctest.h>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/learners/builtin.hpp"
+#include "peglab/learners/finite_differences.hpp"
+#include "peglab/learners/pi2.hpp"
+#include "peglab/learners/reinforce.hpp"
+
+namespace peglab {
+
+TEST_CASE("builtin_learners_are_registered_and_made_from_their_params") {
+  Registry<LearnerEntry> registry{"learner"};
+  register_builtin_learners(registry);
+  CHECK(registry.known_names() == "fd, pi2, reinforce");
+  LearnerSetup setup;
+  setup.initial = Eigen::Vector2d(1.5, 0.0);
+  setup.groups = {1, 1};
+  setup.key = learner_stream_key(7, 0);
+  for (const LearnerEntry& entry : registry.entries()) {
+    const std::unique_ptr<Learner> learner = entry.make(entry.default_params(), setup);
+    REQUIRE(learner != nullptr);
+    CHECK(learner->name() == entry.name);
+    CHECK(learner->parameters() == setup.initial);
+    CHECK_FALSE(learner->ask().empty());
+    CHECK(learner->iteration() == 0);
+  }
+}
+
+TEST_CASE("builtin_learner_params_reach_the_config") {
+  Registry<LearnerEntry> registry{"learner"};
+  register_builtin_learners(registry);
+  LearnerSetup setup;
+  setup.initial = Eigen::Vector2d::Zero();
+  ParamSet fd = registry.at("fd").default_params();
+  fd.set("rollouts_per_estimate", 3);
+  fd.set("perturbation", 1);
+  fd.set("perturbation_count", 4);
+  const auto learner = registry.at("fd").make(fd, setup);
+  CHECK(learner->ask().size() == 2u * 4u * 3u);
+  ParamSet reinforce = registry.at("reinforce").default_params();
+  reinforce.set("batch_size", 7);
+  CHECK(registry.at("reinforce").make(reinforce, setup)->ask().size() == 7u);
+  CHECK_THROWS_AS(reinforce.set("baseline", 3), InputError);  // out of range
+  ParamSet pi2 = registry.at("pi2").default_params();
+  CHECK(pi2.real("h") == 10.0);
+  CHECK(pi2.real("control_cost") == 1.0);
+  setup.groups = {3};  // does not fit 2 parameters
+  CHECK_THROWS_AS(registry.at("pi2").make(pi2, setup), InputError);
+  ParamSet bad_fd = registry.at("fd").default_params();
+  bad_fd.set("perturbation_count", 1);  // < 2 parameters
+  CHECK_THROWS_AS(registry.at("fd").make(bad_fd, setup), InputError);
+}
+
+}  // namespace peglab
