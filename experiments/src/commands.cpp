@@ -11,6 +11,7 @@
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/experiments/catalog.hpp"
+#include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/settings.hpp"
 
 namespace peglab {
@@ -279,6 +280,20 @@ int run_cli(int argc, char** argv) {
   compare->add_option("--out", compare_args.out,
                       "write every trajectory to one CSV with a leading backend column");
 
+  LearnArgs learn_args;
+  CLI::App* learn = app.add_subcommand(
+      "learn", "learn a policy as an experiment file says; one line and one CSV row per iteration");
+  learn->add_option("experiment", learn_args.experiment, "experiment file (TOML)")->required();
+  learn->add_option("--backend", learn_args.backend, "overrides [experiment] backend");
+  learn->add_option("--learner", learn_args.learner,
+                    "overrides [experiment] learner: fd, reinforce, pi2");
+  learn->add_option("--seed", learn_args.seed, "overrides [experiment] seed");
+  learn
+      ->add_option("--jobs", learn_args.jobs,
+                   "threads for a batch's rollouts (results do not depend on it)")
+      ->check(CLI::Range(1, 256));
+  learn->add_option("--out", learn_args.out, "directory for learn.csv")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -298,6 +313,7 @@ int run_cli(int argc, char** argv) {
     }
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
     if (compare->parsed()) return run_compare(catalog, compare_args);
+    if (learn->parsed()) return run_learn(catalog, learn_args);
   } catch (const InputError& e) {
     fmt::print(stderr, "peglab: error: {}\n", e.what());
     return 2;

@@ -62,6 +62,24 @@ expect_status 2 "compare unknown backend" "$peglab" compare --backends box2d,nos
 expect_text "$out/stderr" "unknown backend 'nosuch'" "compare names the unknown backend"
 expect_status 2 "compare bad prefix" "$peglab" compare --backends box2d --set nosuch.key=1
 
+# learning: the seed's DMP problem with PI2 learns; 1 and 2 threads give identical records
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+expect_status 0 "learn pi2 1 thread" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner pi2 \
+  --backend box2d --seed 1 --jobs 1 --out "$out/learn1"
+expect_text "$out/stdout" "task learned after" "PI2 learns the seed's DMP problem"
+expect_status 0 "learn pi2 2 threads" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner pi2 \
+  --backend box2d --seed 1 --jobs 2 --out "$out/learn2"
+cmp -s "$out/learn1/learn.csv" "$out/learn2/learn.csv" || fail "--jobs 1 and --jobs 2 records differ"
+head -n 1 "$out/learn1/learn.csv" | grep -q '^iteration,rollouts,batch_mean_cost' || fail "learn CSV header"
+printf '[experiment]\ntask = "peg_insertion"\nlerner = "pi2"\n' >"$out/bad.toml"
+expect_status 2 "learn unknown key" "$peglab" learn "$out/bad.toml"
+expect_text "$out/stderr" "bad.toml:3: unknown key 'lerner'" "learn names file, line and key"
+printf '[task]\nslot_width = 99.0\n' >"$out/range.toml"
+expect_status 2 "learn out of range" "$peglab" learn "$out/range.toml"
+expect_text "$out/stderr" "range.toml:2: " "learn names the line of a bad value"
+expect_status 2 "learn unknown learner" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner nosuch
+expect_text "$out/stderr" "known learners: fd, pi2, reinforce" "unknown learner lists the known ones"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures CLI contract check(s) failed"
   exit 1
