@@ -32,13 +32,18 @@
 //   from solref), so a BodyDef with restitution > 0 is an InputError here.
 // - Contact softness. solref (timeconst, dampratio) and solimp (dmin, dmax, width) are
 //   set per pair from the settings. MuJoCo needs timeconst >= 2 dt (else it stiffens the
-//   contact silently): step(dt) with 2 dt > timeconst is an InputError. MuJoCo 2.2.2's
+//   contact silently): step(dt) with 2 dt > timeconst is an InputError. The default
+//   timeconst 0 means 2 dt of the step in use, written into every pair whenever the step
+//   size changes: on the peg task (dt 5 ms, the peg hitting the wall edge at ~12 m/s)
+//   the deepest penetration is 7 mm at 2 dt, 37 mm at 4 dt and 99 mm at 0.04 s, against
+//   Box2D's 5 mm and the slot's 50 mm clearance, so the stiffest allowed contact is the
+//   comparable one. MuJoCo 2.2.2's
 //   box-box gives the solver half the depth of face contacts (the bug fixed in MuJoCo
 //   3.3.8; measured: 99.9% of planar box-box contacts), which halves the stiffness and
 //   overdamps every contact; with depth_fix (default) the pairs get MuJoCo's "direct"
 //   solref with twice the standard stiffness and half the solimp width, so that face
 //   contacts follow solref/solimp for their true depth (the rare other contacts are
-//   then twice as stiff). Measured with the defaults at dt 0.01 (1 kg box, wall):
+//   then twice as stiff). Measured with timeconst 0.04 at dt 0.01 (1 kg box, wall):
 //   pushed by 1 N it rests 3.3e-6 m inside the wall, by 10 N 3.3e-5 m (linear in F/m);
 //   hitting it at 1 m/s it sinks 1.3 cm (contacts are found at the start of a step, so
 //   an approach overshoots by up to a step of travel) and rebounds at 6-8% of the speed
