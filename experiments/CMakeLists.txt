@@ -5,12 +5,13 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
 
 add_library(peglab_experiments
-  src/catalog.cpp src/settings.cpp src/experiment_file.cpp src/learn.cpp src/commands.cpp)
+  src/catalog.cpp src/settings.cpp src/experiment_file.cpp src/learning.cpp src/learn.cpp
+  src/commands.cpp)
 add_library(peglab::experiments ALIAS peglab_experiments)
 target_include_directories(peglab_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_experiments
-  PUBLIC peglab::core
-  PRIVATE peglab::backends peglab::task_peg_insertion peglab::policies peglab::learners fmt::fmt
+  PUBLIC peglab::core peglab::policies peglab::learners
+  PRIVATE peglab::backends peglab::task_peg_insertion fmt::fmt
           CLI11::CLI11 tomlplusplus::tomlplusplus TBB::tbb)
 peglab_configure_target(peglab_experiments)
 

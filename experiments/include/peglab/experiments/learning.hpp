@@ -1,0 +1,115 @@
+#pragma once
+// One learning problem (task, backend, policy, learner, costs) resolved from an
+// experiment file, and the loop that learns it. `peglab learn` runs one; `peglab suite`
+// runs many. The loop is written once, in run_learning():
+//   iteration 0: evaluate theta_0 without noise;
+//   each further iteration: thetas = ask(); rollout k of the batch with the stream
+//   (seed, run, iteration, k); tell(batch); evaluate the new theta without noise;
+//   stop when that noise-free rollout succeeds ("task learned") or at max_iterations.
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "peglab/core/catalog.hpp"
+#include "peglab/core/rollout.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+#include "peglab/learners/learner.hpp"
+#include "peglab/learners/samples.hpp"
+#include "peglab/policies/dmp.hpp"
+#include "peglab/policies/linear_gaussian.hpp"
+
+namespace peglab {
+
+/// What the command line may override in an experiment file.
+struct LearningOverrides {
+  std::optional<std::string> backend;
+  std::optional<std::string> learner;
+  std::optional<std::uint64_t> seed;
+};
+
+struct LearningProblem {
+  std::string task_name;
+  std::string policy_name;  ///< "dmp" or "linear_gaussian"
+  std::string backend_name;
+  std::string learner_name;
+  std::shared_ptr<const Task> task;
+  const BackendEntry* backend = nullptr;  ///< owned by the Catalog
+  ParamSet backend_settings;
+  /// settings for every backend named in [backend.*] (and defaults for the others), so a
+  /// policy learned on one engine can be evaluated on another with the file's settings
+  std::vector<std::pair<std::string, ParamSet>> all_backend_settings;
+  LearnerEntry learner;
+  ParamSet learner_params;
+  std::vector<Dof> dofs;  ///< DMP: the DOFs whose forcing weights are learned
+  DmpConfig dmp;          ///< DMP: with the exploration the learner needs
+  DmpCostSpec cost;       ///< DMP: Q, R, terminal cost
+  LinearGaussianConfig linear;
+  Eigen::VectorXd initial;
+  std::vector<int> groups;
+  std::uint64_t seed = 1;
+  std::uint64_t run = 0;  ///< the run index in the random-stream key
+  int max_iterations = 100;
+  int jobs = 1;
+
+  const ParamSet& settings_for(const std::string& backend_name) const;
+};
+
+/// Resolves and validates everything; InputError naming file, line and key otherwise.
+LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFile& file,
+                                      const LearningOverrides& overrides = {});
+
+/// The same problem with another learner (its [learner.<name>] table applied).
+LearningProblem with_learner(const LearningProblem& problem, const ExperimentFile& file,
+                             const std::string& learner);
+
+/// Rollouts of a problem's policy on one world (one per thread).
+class ProblemRollouts {
+ public:
+  /// On backend (default: the problem's own) with that backend's settings.
+  explicit ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend = nullptr);
+  /// One rollout with parameters theta and stream key; noise_free drops all exploration.
+  RolloutSample run(const Eigen::VectorXd& theta, const StreamKey& key, bool noise_free);
+  /// The trajectory of the last run.
+  const Trajectory& trajectory() const { return trajectory_; }
+  /// Whether the last run succeeded (and did not diverge).
+  bool succeeded() const;
+
+ private:
+  const LearningProblem& problem_;
+  RolloutRunner runner_;
+  Trajectory trajectory_;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  long rollouts = 0;             ///< batch rollouts so far (noise-free ones not counted)
+  double batch_mean_cost = 0.0;  ///< NaN at iteration 0 or when all were excluded
+  int excluded = 0;              ///< diverged or non-finite samples in the batch
+  double noise_free_cost = 0.0;
+  bool success = false;
+  Eigen::VectorXd theta;
+};
+
+struct LearningResult {
+  std::vector<IterationRecord> records;
+  bool learned = false;
+  bool stopped = false;  ///< interrupted through the stop flag
+  long rollouts = 0;
+};
+
+/// The loop above. on_iteration (may be empty) sees every record as it is made; stop
+/// (may be null) is polled between iterations.
+LearningResult run_learning(const LearningProblem& problem,
+                            const std::function<void(const IterationRecord&)>& on_iteration,
+                            const std::atomic<bool>* stop = nullptr);
+
+/// The registry of built-in learners.
+const Registry<LearnerEntry>& builtin_learners();
+
+}  // namespace peglab

@@ -1,0 +1,255 @@
+#include "peglab/experiments/learning.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/learners/builtin.hpp"
+#include "peglab/policies/builtin.hpp"
+
+namespace peglab {
+namespace {
+
+const std::vector<std::string> kExperimentKeys = {"task",           "backend",      "policy",
+                                                  "learner",        "seed",         "jobs",
+                                                  "max_iterations", "learned_dofs", "description"};
+
+Dof dof_from_name(const ExperimentFile& file, const std::string& name) {
+  if (name == "x") return Dof::x;
+  if (name == "y") return Dof::y;
+  if (name == "theta") return Dof::theta;
+  throw InputError(file.where("experiment", "learned_dofs") + "unknown DOF '" + name +
+                   "' in 'learned_dofs'; known: x, y, theta");
+}
+
+// Which exploration each learner needs from the DMP (seed section 4.1): PI^2 explores
+// in parameter space (eq. 8), REINFORCE in action space (eq. 13); FD perturbs theta
+// itself and runs the policy without noise.
+Exploration exploration_for(const std::string& learner) {
+  if (learner == "pi2") return Exploration::parameter;
+  if (learner == "reinforce") return Exploration::action;
+  return Exploration::none;
+}
+
+std::vector<std::string> names_of(const auto& registry) {
+  std::vector<std::string> names;
+  for (const auto& e : registry.entries()) names.push_back(e.name);
+  return names;
+}
+
+// Sets the policy's exploration and initial theta for the problem's learner.
+void prepare_policy(LearningProblem& p, double linear_variance) {
+  if (p.policy_name == "dmp") {
+    p.dmp.exploration = exploration_for(p.learner_name);
+    const DmpPolicy prototype(p.dmp);
+    p.initial = dmp_parameters(prototype, p.dofs);
+    p.groups = dmp_parameter_groups(prototype, p.dofs);
+  } else {
+    p.linear.variance = Eigen::Vector3d::Constant(p.learner_name == "fd" ? 0.0 : linear_variance);
+    p.initial = LinearGaussianPolicy(p.linear).parameters();
+    p.groups.clear();
+  }
+}
+
+}  // namespace
+
+const Registry<LearnerEntry>& builtin_learners() {
+  static const Registry<LearnerEntry> registry = [] {
+    Registry<LearnerEntry> r{"learner"};
+    register_builtin_learners(r);
+    return r;
+  }();
+  return registry;
+}
+
+const ParamSet& LearningProblem::settings_for(const std::string& name) const {
+  for (const auto& [backend_name, settings] : all_backend_settings) {
+    if (backend_name == name) return settings;
+  }
+  throw InputError("no settings for backend '" + name + "'");
+}
+
+LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFile& file,
+                                      const LearningOverrides& overrides) {
+  file.require_subtables_in("", {"experiment", "task", "policy", "learner", "backend", "cost"});
+  file.require_keys_in("", {});
+  file.require_keys_in("experiment", kExperimentKeys);
+  file.require_subtables_in("learner", names_of(builtin_learners()));
+  file.require_subtables_in("backend", names_of(catalog.backends));
+
+  LearningProblem p;
+  p.task_name = file.string("experiment", "task").value_or("peg_insertion");
+  p.backend_name =
+      overrides.backend.value_or(file.string("experiment", "backend").value_or("box2d"));
+  p.policy_name = file.string("experiment", "policy").value_or("dmp");
+  p.learner_name = overrides.learner.value_or(file.string("experiment", "learner").value_or("pi2"));
+  p.seed = overrides.seed.value_or(
+      static_cast<std::uint64_t>(file.integer("experiment", "seed").value_or(1)));
+  const std::int64_t jobs = file.integer("experiment", "jobs").value_or(1);
+  const std::int64_t max_iterations = file.integer("experiment", "max_iterations").value_or(100);
+  if (jobs < 1 || jobs > 256) {
+    throw InputError(file.where("experiment", "jobs") + "'jobs' must be in [1, 256]");
+  }
+  if (max_iterations < 1 || max_iterations > 1000000) {
+    throw InputError(file.where("experiment", "max_iterations") +
+                     "'max_iterations' must be in [1, 1000000]");
+  }
+  p.jobs = static_cast<int>(jobs);
+  p.max_iterations = static_cast<int>(max_iterations);
+
+  const TaskEntry& task_entry = catalog.tasks.at(p.task_name);
+  p.backend = &catalog.backends.at(p.backend_name);
+  p.learner = builtin_learners().at(p.learner_name);
+
+  ParamSet task_params = task_entry.default_params();
+  file.apply("task", task_params);
+  p.task = task_entry.make(task_params);
+  for (const BackendEntry& b : catalog.backends.entries()) {
+    ParamSet settings = b.default_settings();
+    file.apply("backend." + b.name, settings);
+    p.all_backend_settings.emplace_back(b.name, std::move(settings));
+  }
+  p.backend_settings = p.settings_for(p.backend_name);
+  (void)p.backend->create(p.backend_settings);  // fail early: not built, bad settings
+  p.learner_params = p.learner.default_params();
+  file.apply("learner." + p.learner_name, p.learner_params);
+
+  double linear_variance = 0.0;
+  if (p.policy_name == "dmp") {
+    ParamSet policy_params = catalog.policies.at("dmp").default_params();
+    file.apply("policy", policy_params);
+    p.dmp = dmp_config_from(policy_params);
+    for (const std::string& d : file.strings("experiment", "learned_dofs")
+                                    .value_or(std::vector<std::string>{"y", "theta"})) {
+      p.dofs.push_back(dof_from_name(file, d));
+    }
+    ParamSet cost_params("[cost]", {real_param("state_cost", 100.0, 0.0, 1e9, "Q (Table 1)"),
+                                    real_param("control_cost", 1.0, 0.0, 1e9, "R (Table 1)"),
+                                    real_param("terminal_cost", 0.0, 0.0, 1e9,
+                                               "weight of |s_T - g| added at the end (PI^2)")});
+    file.apply("cost", cost_params);
+    p.cost.learned = p.dofs;
+    p.cost.state_cost = cost_params.real("state_cost");
+    p.cost.control_cost = cost_params.real("control_cost");
+    p.cost.terminal_cost = cost_params.real("terminal_cost");
+  } else if (p.policy_name == "linear_gaussian") {
+    if (file.has_table("cost")) {
+      throw InputError(file.where("cost", "") +
+                       "[cost] applies to the dmp policy; linear_gaussian uses eq. 2-3");
+    }
+    ParamSet policy_params = catalog.policies.at("linear_gaussian").default_params();
+    file.apply("policy", policy_params);
+    p.linear.stiffness = policy_params.real("stiffness");
+    p.linear.damping = policy_params.real("damping");
+    linear_variance = policy_params.real("variance");
+  } else {
+    throw InputError(file.where("experiment", "policy") + "unknown policy '" + p.policy_name +
+                     "' for learning; known: dmp, linear_gaussian");
+  }
+  p.linear.variance = Eigen::Vector3d::Constant(linear_variance);
+  prepare_policy(p, linear_variance);
+  return p;
+}
+
+LearningProblem with_learner(const LearningProblem& problem, const ExperimentFile& file,
+                             const std::string& learner) {
+  LearningProblem p = problem;
+  p.learner_name = learner;
+  p.learner = builtin_learners().at(learner);
+  p.learner_params = p.learner.default_params();
+  file.apply("learner." + learner, p.learner_params);
+  const double linear_variance =
+      problem.linear.variance.maxCoeff() > 0.0 ? problem.linear.variance.maxCoeff() : 0.0;
+  prepare_policy(p, linear_variance);
+  return p;
+}
+
+ProblemRollouts::ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend)
+    : problem_(problem),
+      runner_((backend ? backend : problem.backend)
+                  ->create(problem.settings_for(backend ? backend->name : problem.backend_name)),
+              *problem.task) {}
+
+RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey& key,
+                                   bool noise_free) {
+  RandomStream rng(key);
+  const State& goal = problem_.task->episode().goal;
+  if (problem_.policy_name == "dmp") {
+    DmpConfig c = problem_.dmp;
+    if (noise_free) c.exploration = Exploration::none;
+    DmpPolicy policy(c);
+    set_dmp_parameters(policy, problem_.dofs, theta);
+    runner_.run(policy, rng, trajectory_);
+    return dmp_sample(policy, trajectory_, goal, problem_.cost);
+  }
+  LinearGaussianConfig c = problem_.linear;
+  if (noise_free) c.variance.setZero();
+  LinearGaussianPolicy policy(c);
+  policy.set_parameters(theta);
+  runner_.run(policy, rng, trajectory_);
+  return linear_gaussian_sample(policy, trajectory_, goal);
+}
+
+bool ProblemRollouts::succeeded() const {
+  return !trajectory_.diverged && problem_.task->success(trajectory_.final_state());
+}
+
+LearningResult run_learning(const LearningProblem& problem,
+                            const std::function<void(const IterationRecord&)>& on_iteration,
+                            const std::atomic<bool>* stop) {
+  LearnerSetup setup;
+  setup.initial = problem.initial;
+  setup.groups = problem.groups;
+  setup.key = learner_stream_key(problem.seed, problem.run);
+  const std::unique_ptr<Learner> learner = problem.learner.make(problem.learner_params, setup);
+
+  tbb::task_arena arena(problem.jobs);
+  tbb::enumerable_thread_specific<std::unique_ptr<ProblemRollouts>> workers;
+  ProblemRollouts evaluator(problem);
+  LearningResult result;
+  for (int iteration = 0; iteration <= problem.max_iterations; ++iteration) {
+    if (stop != nullptr && stop->load()) {
+      result.stopped = true;
+      break;
+    }
+    IterationRecord record;
+    record.iteration = iteration;
+    record.batch_mean_cost = std::nan("");
+    if (iteration > 0) {
+      const std::vector<Eigen::VectorXd> thetas = learner->ask();
+      std::vector<RolloutSample> batch(thetas.size());
+      arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, thetas.size(), [&](std::size_t k) {
+          std::unique_ptr<ProblemRollouts>& w = workers.local();
+          if (!w) w = std::make_unique<ProblemRollouts>(problem);
+          // the stream depends on (seed, run, iteration, k) only: any thread count
+          batch[k] =
+              w->run(thetas[k],
+                     StreamKey{problem.seed, problem.run, static_cast<std::uint64_t>(iteration), k},
+                     false);
+        });
+      });
+      result.rollouts += static_cast<long>(thetas.size());
+      const UpdateInfo info = learner->tell(batch);
+      record.batch_mean_cost = info.mean_cost;
+      record.excluded = info.excluded;
+    }
+    record.rollouts = result.rollouts;
+    record.theta = learner->parameters();
+    // noise-free: the key is irrelevant, no noise is drawn
+    record.noise_free_cost = evaluator.run(record.theta, StreamKey{problem.seed}, true).cost;
+    record.success = evaluator.succeeded();
+    if (on_iteration) on_iteration(record);
+    result.records.push_back(record);
+    if (record.success) {  // the stop rule: a noise-free rollout succeeds
+      result.learned = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace peglab
