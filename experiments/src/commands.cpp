@@ -13,6 +13,7 @@
 #include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/settings.hpp"
+#include "peglab/experiments/suite.hpp"
 
 namespace peglab {
 namespace {
@@ -294,6 +295,21 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   learn->add_option("--out", learn_args.out, "directory for learn.csv")->capture_default_str();
 
+  SuiteArgs suite_args;
+  CLI::App* suite = app.add_subcommand(
+      "suite", "every run a suite file asks for, then CSV exports, figures and report.md");
+  suite->add_option("suite_file", suite_args.file, "suite file (TOML)")->required();
+  suite->add_option("--out", suite_args.out, "results directory")->capture_default_str();
+  suite->add_option("--jobs", suite_args.jobs, "runs in parallel (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  suite->add_flag("--resume", suite_args.resume,
+                  "keep the finished runs in --out and do only the others");
+  suite->add_option("--plots", suite_args.plot_script,
+                    "figure script (default: plots/plot_suite.py beside the suite file, else "
+                    "experiments/plots/plot_suite.py of the source tree)");
+  suite->add_option("--python", suite_args.python, "Python with matplotlib for the figures")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -314,6 +330,7 @@ int run_cli(int argc, char** argv) {
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
     if (compare->parsed()) return run_compare(catalog, compare_args);
     if (learn->parsed()) return run_learn(catalog, learn_args);
+    if (suite->parsed()) return run_suite(catalog, suite_args);
   } catch (const InputError& e) {
     fmt::print(stderr, "peglab: error: {}\n", e.what());
     return 2;

@@ -174,6 +174,29 @@ std::optional<std::vector<std::int64_t>> ExperimentFile::integers(const std::str
                                where(table, key), qualified(table, key)));
 }
 
+std::optional<std::vector<double>> ExperimentFile::reals(const std::string& table,
+                                                         const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  auto number = [](const toml::node& n) -> std::optional<double> {
+    if (auto f = n.as_floating_point()) return f->get();
+    if (auto i = n.as_integer()) return static_cast<double>(i->get());
+    return std::nullopt;
+  };
+  if (auto v = number(*t->get(key))) return std::vector<double>{*v};
+  if (auto arr = t->get_as<toml::array>(key)) {
+    std::vector<double> out;
+    for (const toml::node& n : *arr) {
+      auto v = number(n);
+      if (!v) break;
+      out.push_back(*v);
+    }
+    if (out.size() == arr->size() && !out.empty()) return out;
+  }
+  throw InputError(fmt::format("{}'{}' must be a number or a non-empty array of numbers",
+                               where(table, key), qualified(table, key)));
+}
+
 void ExperimentFile::apply(const std::string& table, ParamSet& params) const {
   const toml::table* t = find_table(impl_->root, table);
   if (t == nullptr) return;

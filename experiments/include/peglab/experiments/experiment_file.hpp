@@ -45,6 +45,9 @@ class ExperimentFile {
   std::optional<std::vector<std::int64_t>> integers(const std::string& table,
                                                     const std::string& key) const;
 
+  /// A number or an array of numbers (integers are accepted as numbers).
+  std::optional<std::vector<double>> reals(const std::string& table, const std::string& key) const;
+
   /// Sets every scalar key of table onto params (numbers and booleans); a key params
   /// does not know, a wrong type or a value out of range is an InputError naming the
   /// file, line and key. Sub-tables are left alone.

@@ -1,0 +1,51 @@
+#pragma once
+// The results store of a suite: one SQLite file in which every finished run is committed
+// in one transaction together with its "done" mark, so a crash or Ctrl-C loses at most
+// the runs that were still going, and --resume knows exactly what is finished.
+
+#include <memory>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace peglab {
+
+/// A value for one column: NULL, integer, real or text.
+using StoreValue = std::variant<std::monostate, long long, double, std::string>;
+using StoreRow = std::vector<StoreValue>;
+
+/// Rows for one table, written together with a run.
+struct StoreRows {
+  std::string table;
+  std::vector<StoreRow> rows;
+};
+
+class ResultStore {
+ public:
+  /// Opens (creating if needed) path and its schema.
+  explicit ResultStore(const std::string& path);
+  ~ResultStore();
+  ResultStore(const ResultStore&) = delete;
+  ResultStore& operator=(const ResultStore&) = delete;
+
+  /// Keys of the finished runs.
+  std::set<std::string> finished() const;
+  /// Writes rows and marks key finished, in one transaction (all or nothing).
+  void commit_run(const std::string& key, const std::string& kind,
+                  const std::vector<StoreRows>& rows);
+  /// meta table: what the results were made from (the suite file's text).
+  std::string meta(const std::string& key) const;
+  void set_meta(const std::string& key, const std::string& value);
+  /// Runs a query; every column is returned as text ("" for NULL), rows in query order.
+  std::vector<std::vector<std::string>> query(const std::string& sql) const;
+  /// Writes a query's result as CSV with a header row.
+  void export_csv(const std::string& sql, const std::string& path) const;
+
+ private:
+  void exec(const std::string& sql) const;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace peglab

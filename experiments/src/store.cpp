@@ -1,0 +1,193 @@
+#include "peglab/experiments/store.hpp"
+
+#include <fmt/format.h>
+#include <sqlite3.h>
+
+#include <cstdio>
+
+#include "peglab/core/errors.hpp"
+
+namespace peglab {
+namespace {
+
+// The tables every suite writes; column order is the order rows are given in.
+constexpr const char* kSchema = R"(
+CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);
+CREATE TABLE IF NOT EXISTS runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT);
+CREATE TABLE IF NOT EXISTS learning_runs(key TEXT PRIMARY KEY, grp TEXT, policy TEXT,
+  backend TEXT, learner TEXT, seed INTEGER, learned INTEGER, rollouts_to_success INTEGER,
+  iterations INTEGER, final_noise_free_cost REAL, theta TEXT);
+CREATE TABLE IF NOT EXISTS learning_iterations(key TEXT, grp TEXT, policy TEXT, backend TEXT,
+  learner TEXT, seed INTEGER, iteration INTEGER, rollouts INTEGER, batch_mean_cost REAL,
+  noise_free_cost REAL, success INTEGER, PRIMARY KEY(key, iteration));
+CREATE TABLE IF NOT EXISTS landscape(backend TEXT, theta_y REAL, theta_theta REAL, cost REAL,
+  success INTEGER, PRIMARY KEY(backend, theta_y, theta_theta));
+CREATE TABLE IF NOT EXISTS arrows(backend TEXT, learner TEXT, theta_y REAL, theta_theta REAL,
+  step_y REAL, step_theta REAL, PRIMARY KEY(backend, learner, theta_y, theta_theta));
+CREATE TABLE IF NOT EXISTS transfer(grp TEXT, policy TEXT, source_backend TEXT,
+  target_backend TEXT, learner TEXT, seed INTEGER, success INTEGER, cost REAL,
+  PRIMARY KEY(grp, source_backend, target_backend, learner, seed));
+CREATE TABLE IF NOT EXISTS filmstrip(backend TEXT, learner TEXT, seed INTEGER, step INTEGER,
+  x REAL, y REAL, theta REAL, PRIMARY KEY(backend, step));
+)";
+
+std::string format_text(sqlite3_stmt* stmt, int column) {
+  switch (sqlite3_column_type(stmt, column)) {
+    case SQLITE_NULL:
+      return "";
+    case SQLITE_INTEGER:
+      return fmt::format("{}", sqlite3_column_int64(stmt, column));
+    case SQLITE_FLOAT:
+      return fmt::format("{}", sqlite3_column_double(stmt, column));  // round-trip
+    default:
+      return reinterpret_cast<const char*>(sqlite3_column_text(stmt, column));
+  }
+}
+
+}  // namespace
+
+struct ResultStore::Impl {
+  sqlite3* db = nullptr;
+  std::string path;
+};
+
+ResultStore::ResultStore(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  if (sqlite3_open(path.c_str(), &impl_->db) != SQLITE_OK) {
+    const std::string message = impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory";
+    sqlite3_close(impl_->db);
+    impl_->db = nullptr;
+    throw RunError("cannot open the results store '" + path + "': " + message);
+  }
+  sqlite3_busy_timeout(impl_->db, 5000);
+  // durable commits: a run marked finished survives a crash or a power cut
+  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
+  exec(kSchema);
+}
+
+ResultStore::~ResultStore() { sqlite3_close(impl_->db); }
+
+void ResultStore::exec(const std::string& sql) const {
+  char* error = nullptr;
+  if (sqlite3_exec(impl_->db, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw RunError("results store '" + impl_->path + "': " + message);
+  }
+}
+
+std::set<std::string> ResultStore::finished() const {
+  std::set<std::string> keys;
+  for (const auto& row : query("SELECT key FROM runs")) keys.insert(row[0]);
+  return keys;
+}
+
+void ResultStore::commit_run(const std::string& key, const std::string& kind,
+                             const std::vector<StoreRows>& tables) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    for (const StoreRows& t : tables) {
+      if (t.rows.empty()) continue;
+      std::string sql = "INSERT INTO " + t.table + " VALUES(";
+      for (std::size_t i = 0; i < t.rows.front().size(); ++i) sql += i == 0 ? "?" : ",?";
+      sql += ")";
+      sqlite3_stmt* stmt = nullptr;
+      if (sqlite3_prepare_v2(impl_->db, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
+        throw RunError("results store: " + std::string(sqlite3_errmsg(impl_->db)));
+      }
+      for (const StoreRow& row : t.rows) {
+        sqlite3_reset(stmt);
+        for (std::size_t i = 0; i < row.size(); ++i) {
+          const int c = static_cast<int>(i) + 1;
+          if (const auto* v = std::get_if<long long>(&row[i])) {
+            sqlite3_bind_int64(stmt, c, *v);
+          } else if (const auto* d = std::get_if<double>(&row[i])) {
+            sqlite3_bind_double(stmt, c, *d);  // NaN is stored as NULL by SQLite
+          } else if (const auto* s = std::get_if<std::string>(&row[i])) {
+            sqlite3_bind_text(stmt, c, s->c_str(), -1, SQLITE_TRANSIENT);
+          } else {
+            sqlite3_bind_null(stmt, c);
+          }
+        }
+        if (sqlite3_step(stmt) != SQLITE_DONE) {
+          const std::string message = sqlite3_errmsg(impl_->db);
+          sqlite3_finalize(stmt);
+          throw RunError("results store: " + message);
+        }
+      }
+      sqlite3_finalize(stmt);
+    }
+    sqlite3_stmt* mark = nullptr;
+    sqlite3_prepare_v2(impl_->db, "INSERT INTO runs VALUES(?, ?, datetime('now'))", -1, &mark,
+                       nullptr);
+    sqlite3_bind_text(mark, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(mark, 2, kind.c_str(), -1, SQLITE_TRANSIENT);
+    const int rc = sqlite3_step(mark);
+    sqlite3_finalize(mark);
+    if (rc != SQLITE_DONE)
+      throw RunError("results store: " + std::string(sqlite3_errmsg(impl_->db)));
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::string ResultStore::meta(const std::string& key) const {
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(impl_->db, "SELECT value FROM meta WHERE key = ?", -1, &stmt, nullptr);
+  sqlite3_bind_text(stmt, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+  std::string value;
+  if (sqlite3_step(stmt) == SQLITE_ROW) value = format_text(stmt, 0);
+  sqlite3_finalize(stmt);
+  return value;
+}
+
+void ResultStore::set_meta(const std::string& key, const std::string& value) {
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(impl_->db, "INSERT OR REPLACE INTO meta VALUES(?, ?)", -1, &stmt, nullptr);
+  sqlite3_bind_text(stmt, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(stmt, 2, value.c_str(), -1, SQLITE_TRANSIENT);
+  const int rc = sqlite3_step(stmt);
+  sqlite3_finalize(stmt);
+  if (rc != SQLITE_DONE) throw RunError("results store: " + std::string(sqlite3_errmsg(impl_->db)));
+}
+
+std::vector<std::vector<std::string>> ResultStore::query(const std::string& sql) const {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(impl_->db, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
+    throw RunError("results store: " + std::string(sqlite3_errmsg(impl_->db)) + " in " + sql);
+  }
+  std::vector<std::vector<std::string>> rows;
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    std::vector<std::string> row;
+    for (int c = 0; c < sqlite3_column_count(stmt); ++c) row.push_back(format_text(stmt, c));
+    rows.push_back(std::move(row));
+  }
+  sqlite3_finalize(stmt);
+  return rows;
+}
+
+void ResultStore::export_csv(const std::string& sql, const std::string& path) const {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(impl_->db, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
+    throw RunError("results store: " + std::string(sqlite3_errmsg(impl_->db)) + " in " + sql);
+  }
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    sqlite3_finalize(stmt);
+    throw RunError("cannot write '" + path + "'");
+  }
+  const int columns = sqlite3_column_count(stmt);
+  for (int c = 0; c < columns; ++c)
+    fmt::print(f, "{}{}", c ? "," : "", sqlite3_column_name(stmt, c));
+  fmt::print(f, "\n");
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    for (int c = 0; c < columns; ++c) fmt::print(f, "{}{}", c ? "," : "", format_text(stmt, c));
+    fmt::print(f, "\n");
+  }
+  sqlite3_finalize(stmt);
+  if (std::fclose(f) != 0) throw RunError("cannot write '" + path + "'");
+}
+
+}  // namespace peglab

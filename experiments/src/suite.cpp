@@ -1,0 +1,748 @@
+#include "peglab/experiments/suite.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+#include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/report.hpp"
+#include "peglab/experiments/store.hpp"
+
+namespace peglab {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- the suite file ------------------------------------------------------------------
+
+struct LearningGroup {
+  std::string name;             ///< [learning.<name>]
+  std::string experiment_path;  ///< resolved against the suite file's folder
+  std::vector<std::string> learners;
+  std::shared_ptr<ExperimentFile> experiment;
+  LearningProblem base;  ///< as the experiment file says, before backend/learner/seed
+};
+
+struct LandscapeSpec {
+  bool enabled = false;
+  std::string experiment_path;
+  std::shared_ptr<ExperimentFile> experiment;
+  LearningProblem base;
+  double y_min = -2.0, y_max = 4.0, theta_min = -2.0, theta_max = 2.0;
+  double granularity = 0.2;        ///< value-function grid (Table 1)
+  double arrow_granularity = 0.5;  ///< arrow roots
+  int arrow_rollouts = 30;         ///< rollouts per arrow (Figs. 2-4)
+  double arrow_variance = 0.001;   ///< erratum 3: arrows need noise; Fig. 5's value
+  std::vector<std::string> arrow_learners{"fd", "reinforce", "pi2"};
+};
+
+struct SuiteSpec {
+  std::string path;
+  std::string text;  ///< the file's bytes, kept in the store: --resume must match them
+  std::string description;
+  std::vector<std::string> backends;
+  std::vector<std::uint64_t> seeds;
+  std::vector<LearningGroup> groups;
+  LandscapeSpec landscape;
+  int filmstrip_frames = 8;
+  std::string filmstrip_group;  ///< learning group whose learned policy is drawn
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the suite file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> grid_keys(const ExperimentFile& f, const std::string& table,
+                                   const std::string& key, std::vector<std::string> fallback) {
+  return f.strings(table, key).value_or(std::move(fallback));
+}
+
+SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
+  SuiteSpec spec;
+  spec.path = path;
+  spec.text = read_text(path);
+  const ExperimentFile file = ExperimentFile::parse(spec.text, path);
+  const fs::path folder = fs::path(path).parent_path();
+  file.require_subtables_in("", {"suite", "learning", "landscape", "filmstrip"});
+  file.require_keys_in("", {});
+  file.require_keys_in("suite", {"description", "backends", "seeds"});
+  file.require_keys_in("landscape",
+                       {"experiment", "theta_y", "theta_theta", "granularity", "arrow_granularity",
+                        "arrow_rollouts", "arrow_variance", "arrow_learners"});
+  file.require_keys_in("filmstrip", {"group", "frames"});
+  spec.description = file.string("suite", "description").value_or("");
+
+  std::vector<std::string> all_built;
+  for (const BackendEntry& b : catalog.backends.entries()) {
+    if (b.built) all_built.push_back(b.name);
+  }
+  spec.backends = grid_keys(file, "suite", "backends", all_built);
+  for (const std::string& b : spec.backends) {
+    const BackendEntry* e = catalog.backends.find(b);
+    if (e == nullptr) {
+      throw InputError(file.where("suite", "backends") + "unknown backend '" + b +
+                       "'; known backends: " + catalog.backends.known_names());
+    }
+    if (!e->built) {
+      throw InputError(file.where("suite", "backends") + "backend '" + b +
+                       "' was not built into this peglab: " + e->missing_hint);
+    }
+  }
+  for (std::int64_t s : file.integers("suite", "seeds").value_or(std::vector<std::int64_t>{1})) {
+    if (s < 0) throw InputError(file.where("suite", "seeds") + "seeds must be >= 0");
+    spec.seeds.push_back(static_cast<std::uint64_t>(s));
+  }
+
+  auto load_experiment = [&](const std::string& table, std::string& resolved) {
+    const auto rel = file.string(table, "experiment");
+    if (!rel) throw InputError(file.where(table, "") + "[" + table + "] needs 'experiment'");
+    resolved = (folder / *rel).lexically_normal().string();
+    return std::make_shared<ExperimentFile>(ExperimentFile::load(resolved));
+  };
+
+  for (const std::string& name : file.subtables("learning")) {
+    const std::string table = "learning." + name;
+    file.require_keys_in(table, {"experiment", "learners"});
+    LearningGroup g;
+    g.name = name;
+    g.experiment = load_experiment(table, g.experiment_path);
+    g.base = load_learning_problem(catalog, *g.experiment);
+    g.learners = grid_keys(file, table, "learners", {g.base.learner_name});
+    for (const std::string& l : g.learners) {
+      if (builtin_learners().find(l) == nullptr) {
+        throw InputError(file.where(table, "learners") + "unknown learner '" + l +
+                         "'; known learners: " + builtin_learners().known_names());
+      }
+    }
+    spec.groups.push_back(std::move(g));
+  }
+
+  if (file.has_table("landscape")) {
+    LandscapeSpec& l = spec.landscape;
+    l.enabled = true;
+    l.experiment = load_experiment("landscape", l.experiment_path);
+    l.base = load_learning_problem(catalog, *l.experiment);
+    if (l.base.policy_name != "dmp" || l.base.initial.size() != 2) {
+      throw InputError(file.where("landscape", "experiment") +
+                       "the landscape needs a DMP experiment with two learned parameters");
+    }
+    auto range = [&](const char* key, double& lo, double& hi) {
+      if (auto r = file.reals("landscape", key)) {
+        if (r->size() != 2 || !((*r)[0] < (*r)[1])) {
+          throw InputError(file.where("landscape", key) + "'" + key +
+                           "' must be [lower, upper] with lower < upper");
+        }
+        lo = (*r)[0];
+        hi = (*r)[1];
+      }
+    };
+    range("theta_y", l.y_min, l.y_max);
+    range("theta_theta", l.theta_min, l.theta_max);
+    ParamSet p("[landscape]",
+               {real_param("granularity", 0.2, 1e-3, 100.0, "value grid spacing (Table 1: 0.2)"),
+                real_param("arrow_granularity", 0.5, 1e-3, 100.0, "arrow grid spacing"),
+                integer_param("arrow_rollouts", 30, 2, 100000, "rollouts per arrow (Table 1)"),
+                real_param("arrow_variance", 0.001, 0.0, 1e6,
+                           "exploration variance of the arrows (Fig. 5's 0.001)")});
+    // numbers only: apply() refuses the string and array keys, so pass a filtered copy
+    for (const char* key :
+         {"granularity", "arrow_granularity", "arrow_rollouts", "arrow_variance"}) {
+      if (auto v = file.reals("landscape", key)) {
+        if (v->size() != 1) throw InputError(file.where("landscape", key) + "expected a number");
+        try {
+          p.set(key, v->front());
+        } catch (const InputError& e) {
+          throw InputError(file.where("landscape", key) + e.what());
+        }
+      }
+    }
+    l.granularity = p.real("granularity");
+    l.arrow_granularity = p.real("arrow_granularity");
+    l.arrow_rollouts = p.integer("arrow_rollouts");
+    l.arrow_variance = p.real("arrow_variance");
+    l.arrow_learners = grid_keys(file, "landscape", "arrow_learners", l.arrow_learners);
+    for (const std::string& name : l.arrow_learners) {
+      if (builtin_learners().find(name) == nullptr) {
+        throw InputError(file.where("landscape", "arrow_learners") + "unknown learner '" + name +
+                         "'; known learners: " + builtin_learners().known_names());
+      }
+    }
+  }
+  spec.filmstrip_group = file.string("filmstrip", "group")
+                             .value_or(spec.groups.empty() ? "" : spec.groups.front().name);
+  if (auto frames = file.integer("filmstrip", "frames")) {
+    if (*frames < 2 || *frames > 100) {
+      throw InputError(file.where("filmstrip", "frames") + "'frames' must be in [2, 100]");
+    }
+    spec.filmstrip_frames = static_cast<int>(*frames);
+  }
+  if (!spec.filmstrip_group.empty() &&
+      std::none_of(spec.groups.begin(), spec.groups.end(),
+                   [&](const LearningGroup& g) { return g.name == spec.filmstrip_group; })) {
+    throw InputError(file.where("filmstrip", "group") + "no [learning." + spec.filmstrip_group +
+                     "] in this suite");
+  }
+  return spec;
+}
+
+// A World that only records what a task builds: the scene's geometry for the figures.
+class GeometryRecorder final : public World {
+ public:
+  std::vector<BodyDef> bodies;
+  BodyId add_body(const BodyDef& def) override {
+    bodies.push_back(def);
+    return BodyId{static_cast<std::uint32_t>(bodies.size() - 1)};
+  }
+  void set_gravity(Vec2) override {}
+  void apply_wrench(BodyId, const Wrench&) override {}
+  void step(double) override {}
+  Pose pose(BodyId id) const override { return bodies[id.index].pose; }
+  Twist velocity(BodyId id) const override { return bodies[id.index].velocity; }
+  ContactSummary contact_summary() const override { return {}; }
+  void contacts(std::vector<ContactPoint>& out) const override { out.clear(); }
+  void reset() override {}
+  const Capabilities& capabilities() const override { return capabilities_; }
+  std::size_t body_count() const override { return bodies.size(); }
+
+ private:
+  Capabilities capabilities_{};
+};
+
+// Half the longest side of the controlled body: its reach when it turns.
+double controlled_half_length(const Task& task) {
+  GeometryRecorder recorder;
+  const BodyId id = task.build(recorder);
+  const BoxShape& shape = recorder.bodies[id.index].shape;
+  return std::max(shape.half_width, shape.half_height);
+}
+
+// ---- units of work -------------------------------------------------------------------
+
+std::atomic<bool> g_stop{false};
+extern "C" void request_stop(int) { g_stop.store(true); }
+
+struct Unit {
+  std::string key;
+  std::string kind;
+  std::function<std::vector<StoreRows>()> run;  ///< empty result + g_stop: interrupted
+};
+
+std::string join_theta(const Eigen::VectorXd& theta) {
+  std::string out;
+  for (Eigen::Index i = 0; i < theta.size(); ++i)
+    out += fmt::format("{}{}", i ? ";" : "", theta[i]);
+  return out;
+}
+
+Eigen::VectorXd split_theta(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ';')) values.push_back(std::stod(part));
+  return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+// grid points lo, lo + step, ... up to hi (inclusive within rounding), computed from the
+// index so every engine and every run sees bit-identical coordinates
+std::vector<double> grid(double lo, double hi, double step) {
+  std::vector<double> points;
+  const long n = std::lround(std::floor((hi - lo) / step + 1e-9));
+  for (long i = 0; i <= n; ++i) points.push_back(lo + static_cast<double>(i) * step);
+  return points;
+}
+
+// a stable number for a learner name, used as the run index of arrow streams
+std::uint64_t name_index(const std::string& name) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+  return h;
+}
+
+Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::string& backend,
+                   const std::string& learner, std::uint64_t seed) {
+  Unit u;
+  u.key = fmt::format("learn/{}/{}/{}/{}", g.name, backend, learner, seed);
+  u.kind = "learning";
+  LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  problem.backend_name = backend;
+  problem.backend = &catalog.backends.at(backend);
+  problem.backend_settings = problem.settings_for(backend);
+  problem.seed = seed;
+  problem.jobs = 1;  // the suite runs whole runs in parallel instead
+  u.run = [problem = std::move(problem), key = u.key, group = g.name]() -> std::vector<StoreRows> {
+    const LearningResult r = run_learning(problem, {}, &g_stop);
+    if (r.stopped) return {};
+    StoreRows iterations{"learning_iterations", {}};
+    for (const IterationRecord& rec : r.records) {
+      iterations.rows.push_back({key, group, problem.policy_name, problem.backend_name,
+                                 problem.learner_name, static_cast<long long>(problem.seed),
+                                 static_cast<long long>(rec.iteration),
+                                 static_cast<long long>(rec.rollouts), rec.batch_mean_cost,
+                                 rec.noise_free_cost, static_cast<long long>(rec.success)});
+    }
+    const IterationRecord& last = r.records.back();
+    StoreRows run{
+        "learning_runs",
+        {{key, group, problem.policy_name, problem.backend_name, problem.learner_name,
+          static_cast<long long>(problem.seed), static_cast<long long>(r.learned),
+          r.learned ? StoreValue{static_cast<long long>(r.rollouts)} : StoreValue{},
+          static_cast<long long>(last.iteration), last.noise_free_cost, join_theta(last.theta)}}};
+    return {iterations, run};
+  };
+  return u;
+}
+
+Unit landscape_unit(const Catalog& catalog, const LandscapeSpec& l, const std::string& backend) {
+  Unit u;
+  u.key = "landscape/" + backend;
+  u.kind = "landscape";
+  u.run = [&l, &catalog, backend]() -> std::vector<StoreRows> {
+    ProblemRollouts rollouts(l.base, &catalog.backends.at(backend));
+    StoreRows rows{"landscape", {}};
+    for (double ty : grid(l.y_min, l.y_max, l.granularity)) {
+      if (g_stop.load()) return {};
+      for (double tt : grid(l.theta_min, l.theta_max, l.granularity)) {
+        Eigen::Vector2d theta(ty, tt);
+        const RolloutSample s = rollouts.run(theta, StreamKey{0}, true);
+        rows.rows.push_back(
+            {backend, ty, tt, s.cost, static_cast<long long>(rollouts.succeeded())});
+      }
+    }
+    return {rows};
+  };
+  return u;
+}
+
+Unit arrow_unit(const Catalog& catalog, const LandscapeSpec& l, const std::string& backend,
+                const std::string& learner, std::uint64_t seed) {
+  Unit u;
+  u.key = fmt::format("arrows/{}/{}", backend, learner);
+  u.kind = "arrows";
+  LearningProblem problem = with_learner(l.base, *l.experiment, learner);
+  problem.dmp.variance = l.arrow_variance;
+  // one batch of arrow_rollouts per arrow: FD spreads them over random directions
+  if (learner == "fd") {
+    problem.learner_params.set("perturbation", 1);
+    problem.learner_params.set("perturbation_count", l.arrow_rollouts / 2);
+    problem.learner_params.set("rollouts_per_estimate", 1);
+  } else {
+    problem.learner_params.set("batch_size", l.arrow_rollouts);
+  }
+  u.run = [&catalog, &l, problem = std::move(problem), backend, learner,
+           seed]() -> std::vector<StoreRows> {
+    ProblemRollouts rollouts(problem, &catalog.backends.at(backend));
+    StoreRows rows{"arrows", {}};
+    std::uint64_t index = 0;
+    for (double ty : grid(l.y_min, l.y_max, l.arrow_granularity)) {
+      if (g_stop.load()) return {};
+      for (double tt : grid(l.theta_min, l.theta_max, l.arrow_granularity)) {
+        LearnerSetup setup;
+        setup.initial = Eigen::Vector2d(ty, tt);
+        setup.groups = problem.groups;
+        setup.key = StreamKey{seed, name_index(learner), index, ~std::uint64_t{0}};
+        const std::unique_ptr<Learner> estimator =
+            problem.learner.make(problem.learner_params, setup);
+        const std::vector<Eigen::VectorXd> thetas = estimator->ask();
+        std::vector<RolloutSample> batch;
+        for (std::size_t k = 0; k < thetas.size(); ++k) {
+          batch.push_back(
+              rollouts.run(thetas[k], StreamKey{seed, name_index(learner), index, k}, false));
+        }
+        const UpdateInfo info = estimator->tell(batch);
+        // the step the learner takes: -gradient for the gradient methods, the update for PI^2
+        Eigen::Vector2d step = Eigen::Vector2d::Zero();
+        if (learner == "pi2") {
+          if (info.updated) step = info.update;
+        } else if (info.gradient.size() == 2 && info.gradient.allFinite()) {
+          step = -info.gradient;
+        }
+        rows.rows.push_back({backend, learner, ty, tt, step[0], step[1]});
+        ++index;
+      }
+    }
+    return {rows};
+  };
+  return u;
+}
+
+Unit transfer_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
+                   const std::string& source, const std::string& learner, std::uint64_t seed,
+                   const ResultStore& store) {
+  Unit u;
+  u.key = fmt::format("transfer/{}/{}/{}/{}", g.name, source, learner, seed);
+  u.kind = "transfer";
+  const auto found = store.query(
+      fmt::format("SELECT theta, learned FROM learning_runs WHERE key = 'learn/{}/{}/{}/{}'",
+                  g.name, source, learner, seed));
+  if (found.empty()) throw RunError("transfer needs the finished run " + u.key.substr(9));
+  const bool learned = found[0][1] == "1";
+  LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  u.run = [&catalog, &spec, problem = std::move(problem), theta = split_theta(found[0][0]), learned,
+           group = g.name, source, learner, seed]() -> std::vector<StoreRows> {
+    StoreRows rows{"transfer", {}};
+    if (!learned) return {rows};  // only policies that learned the task on their engine
+    for (const std::string& target : spec.backends) {
+      ProblemRollouts rollouts(problem, &catalog.backends.at(target));
+      const RolloutSample s = rollouts.run(theta, StreamKey{seed}, true);
+      rows.rows.push_back({group, problem.policy_name, source, target, learner,
+                           static_cast<long long>(seed),
+                           static_cast<long long>(rollouts.succeeded()), s.cost});
+    }
+    return {rows};
+  };
+  return u;
+}
+
+Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
+                    const std::string& backend, const ResultStore& store) {
+  Unit u;
+  u.key = "filmstrip/" + backend;
+  u.kind = "filmstrip";
+  // the first learned run on this engine: PI^2 first (the seed's Fig. 1 is a learned
+  // insertion), then the other learners, lowest seed first
+  const auto found = store.query(fmt::format(
+      "SELECT learner, seed, theta FROM learning_runs WHERE grp = '{}' AND backend = '{}' AND "
+      "learned = 1 ORDER BY learner != 'pi2', learner, seed LIMIT 1",
+      g.name, backend));
+  std::string learner;
+  std::uint64_t seed = 0;
+  Eigen::VectorXd theta;
+  if (!found.empty()) {
+    learner = found[0][0];
+    seed = std::stoull(found[0][1]);
+    theta = split_theta(found[0][2]);
+  }
+  LearningProblem problem = with_learner(g.base, *g.experiment, learner.empty() ? "pi2" : learner);
+  u.run = [&catalog, &spec, problem = std::move(problem), theta, learner, seed,
+           backend]() -> std::vector<StoreRows> {
+    StoreRows rows{"filmstrip", {}};
+    if (learner.empty()) return {rows};  // nothing learned on this engine
+    ProblemRollouts rollouts(problem, &catalog.backends.at(backend));
+    rollouts.run(theta, StreamKey{seed}, true);
+    const Trajectory& tr = rollouts.trajectory();
+    // frames at equal fractions of the distance the peg travels (its centre path plus
+    // half its length times the angle turned), so they show the motion, not the rest
+    const double half_length = controlled_half_length(*problem.task);
+    std::vector<double> travelled(static_cast<std::size_t>(tr.steps) + 1, 0.0);
+    for (int t = 1; t <= tr.steps; ++t) {
+      const State d =
+          tr.states[static_cast<std::size_t>(t)] - tr.states[static_cast<std::size_t>(t - 1)];
+      travelled[static_cast<std::size_t>(t)] = travelled[static_cast<std::size_t>(t - 1)] +
+                                               std::hypot(d[0], d[1]) +
+                                               half_length * std::abs(d[2]);
+    }
+    const double total = travelled.back();
+    const int frames = spec.filmstrip_frames;
+    int last_step = -1;
+    for (int f = 0; f < frames; ++f) {
+      int step = tr.steps;
+      if (f < frames - 1 && total > 0.0) {
+        const double target = total * f / (frames - 1);
+        step = static_cast<int>(std::lower_bound(travelled.begin(), travelled.end(), target) -
+                                travelled.begin());
+      }
+      if (step <= last_step) continue;
+      last_step = step;
+      const State& s = tr.states[static_cast<std::size_t>(step)];
+      rows.rows.push_back({backend, learner, static_cast<long long>(seed),
+                           static_cast<long long>(step), s[0], s[1], s[2]});
+    }
+    return {rows};
+  };
+  return u;
+}
+
+// ---- running units -------------------------------------------------------------------
+
+std::string clock_text(double seconds) {
+  const long s = std::lround(seconds);
+  return fmt::format("{:02}:{:02}", s / 60, s % 60);
+}
+
+// Runs units in parallel, committing each as it finishes. Returns false if stopped.
+bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std::string& phase,
+               long& done, long total, std::chrono::steady_clock::time_point start) {
+  // PEGLAB_TEST_KILL_AFTER=N (tests only): SIGKILL this process after N commits, to check
+  // that --resume after a hard kill ends with every run present once and the same results
+  static const long kill_after = [] {
+    const char* v = std::getenv("PEGLAB_TEST_KILL_AFTER");
+    return v ? std::atol(v) : 0L;
+  }();
+  static long committed_here = 0;
+  std::mutex commit_mutex;
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+  std::exception_ptr failure;
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, units.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            if (g_stop.load()) return;
+            std::vector<StoreRows> rows;
+            try {
+              rows = units[i].run();
+            } catch (...) {
+              std::lock_guard<std::mutex> lock(commit_mutex);
+              if (!failure) failure = std::current_exception();
+              g_stop.store(true);
+              return;
+            }
+            if (g_stop.load() && rows.empty()) return;  // interrupted inside the unit
+            std::lock_guard<std::mutex> lock(commit_mutex);
+            store.commit_run(units[i].key, units[i].kind, rows);
+            ++done;
+            if (kill_after > 0 && ++committed_here >= kill_after) {
+              std::raise(SIGKILL);  // test hook: die as `kill -9` would, mid-suite
+            }
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double remaining = elapsed / static_cast<double>(done) * (total - done);
+            if (tty) {
+              fmt::print("\r[{}/{}] {} elapsed, ~{} remaining ({})   ", done, total,
+                         clock_text(elapsed), clock_text(remaining), phase);
+              std::fflush(stdout);
+            } else {
+              fmt::print("[{}/{}] {} ({} elapsed)\n", done, total, units[i].key,
+                         clock_text(elapsed));
+            }
+          }
+        });
+  });
+  if (tty) fmt::print("\n");
+  if (failure) std::rethrow_exception(failure);
+  return !g_stop.load();
+}
+
+void write_geometry(const Task& task, const std::string& path) {
+  GeometryRecorder recorder;
+  const BodyId controlled = task.build(recorder);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw RunError("cannot write '" + path + "'");
+  fmt::print(f, "name,cx,cy,half_width,half_height,angle\n");
+  for (std::size_t i = 0; i < recorder.bodies.size(); ++i) {
+    const BodyDef& b = recorder.bodies[i];
+    if (i == controlled.index) {
+      fmt::print(f, "peg,0,0,{},{},0\n", b.shape.half_width, b.shape.half_height);
+    } else {
+      fmt::print(f, "{},{},{},{},{},{}\n", b.name, b.pose.x, b.pose.y, b.shape.half_width,
+                 b.shape.half_height, b.pose.theta);
+    }
+  }
+  if (std::fclose(f) != 0) throw RunError("cannot write '" + path + "'");
+}
+
+void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path& csv) {
+  fs::create_directories(csv);
+  store.export_csv(
+      "SELECT backend, policy, learner, seed, iteration, rollouts, batch_mean_cost, "
+      "noise_free_cost, success FROM learning_iterations ORDER BY grp, backend, learner, seed, "
+      "iteration",
+      (csv / "learning_iterations.csv").string());
+  store.export_csv(
+      "SELECT backend, policy, learner, seed, learned, rollouts_to_success, iterations, "
+      "final_noise_free_cost, theta FROM learning_runs ORDER BY grp, backend, learner, seed",
+      (csv / "learning_runs.csv").string());
+  store.export_csv(
+      "SELECT backend, theta_y, theta_theta, cost, success FROM landscape ORDER BY backend, "
+      "theta_y, theta_theta",
+      (csv / "landscape.csv").string());
+  store.export_csv(fmt::format("SELECT backend, learner, theta_y, theta_theta, step_y, step_theta, "
+                               "{} AS rollouts, {} AS exploration_variance FROM arrows ORDER BY "
+                               "backend, learner, theta_y, theta_theta",
+                               spec.landscape.arrow_rollouts, spec.landscape.arrow_variance),
+                   (csv / "arrows.csv").string());
+  store.export_csv(
+      "SELECT source_backend, target_backend, policy, learner, seed, success, cost FROM transfer "
+      "ORDER BY grp, source_backend, target_backend, learner, seed",
+      (csv / "transfer.csv").string());
+  store.export_csv("SELECT backend, step, x, y, theta FROM filmstrip ORDER BY backend, step",
+                   (csv / "filmstrip.csv").string());
+  const LearningGroup* film = nullptr;
+  for (const LearningGroup& g : spec.groups) {
+    if (g.name == spec.filmstrip_group) film = &g;
+  }
+  if (film != nullptr) write_geometry(*film->base.task, (csv / "geometry.csv").string());
+}
+
+// Runs the figure script; returns what to say in the report about the figures.
+std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs::path& out) {
+  // default: plots/plot_suite.py beside the suite file, else the one of this source tree
+  fs::path script = args.plot_script;
+  if (script.empty()) {
+    script = fs::path(spec.path).parent_path() / "plots" / "plot_suite.py";
+    if (!fs::exists(script)) script = PEGLAB_PLOT_SCRIPT;
+  }
+  const std::string command =
+      fmt::format("'{}' '{}' --csv '{}' --figures '{}'", args.python, script.string(),
+                  (out / "csv").string(), (out / "figures").string());
+  if (!fs::exists(script)) {
+    return "the figure script " + script.string() +
+           " was not found; to make the figures run: " + command;
+  }
+  const std::string check = fmt::format("'{}' -c 'import matplotlib' >/dev/null 2>&1", args.python);
+  if (std::system(check.c_str()) != 0) {
+    return fmt::format(
+        "matplotlib is not available to {} (Debian: apt-get install python3-matplotlib); the "
+        "data are in csv/; to make the figures run: {}",
+        args.python, command);
+  }
+  fmt::print("figures: {}\n", command);
+  std::fflush(stdout);  // before the script writes to the same stream
+  if (std::system(command.c_str()) != 0) {
+    return "the figure script failed; the data are in csv/; rerun: " + command;
+  }
+  return "";
+}
+
+}  // namespace
+
+int run_suite(const Catalog& catalog, const SuiteArgs& args) {
+  const SuiteSpec spec = load_suite(catalog, args.file);  // every input error before any run
+  const fs::path out(args.out);
+  const fs::path store_path = out / "results.sqlite";
+  if (fs::exists(store_path) && !args.resume) {
+    throw InputError("'" + store_path.string() +
+                     "' already holds results: use --resume to finish them, or another --out");
+  }
+  fs::create_directories(out);
+  ResultStore store(store_path.string());
+  const std::string stored_text = store.meta("suite_file");
+  if (args.resume && !stored_text.empty() && stored_text != spec.text) {
+    throw InputError("'" + args.file + "' differs from the suite file the results in '" +
+                     out.string() + "' were made from: resume with the same file");
+  }
+  store.set_meta("suite_file", spec.text);
+  store.set_meta("suite_path", spec.path);
+
+  const int jobs = args.jobs > 0
+                       ? args.jobs
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  g_stop.store(false);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+
+  const std::set<std::string> finished = store.finished();
+  // phase 1: learning runs, value grids, arrows; phase 2 needs phase 1's learned policies
+  std::vector<Unit> phase1;
+  for (const LearningGroup& g : spec.groups) {
+    for (const std::string& backend : spec.backends) {
+      for (const std::string& learner : g.learners) {
+        for (std::uint64_t seed : spec.seeds) {
+          phase1.push_back(learning_unit(catalog, g, backend, learner, seed));
+        }
+      }
+    }
+  }
+  if (spec.landscape.enabled) {
+    for (const std::string& backend : spec.backends) {
+      phase1.push_back(landscape_unit(catalog, spec.landscape, backend));
+      for (const std::string& learner : spec.landscape.arrow_learners) {
+        phase1.push_back(arrow_unit(catalog, spec.landscape, backend, learner, spec.seeds.front()));
+      }
+    }
+  }
+  const long phase2_count = [&] {
+    long n = 0;
+    for (const LearningGroup& g : spec.groups) {
+      n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
+    }
+    return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
+  }();
+  const long total = static_cast<long>(phase1.size()) + phase2_count;
+  long done = static_cast<long>(finished.size());
+  std::erase_if(phase1, [&](const Unit& u) { return finished.count(u.key) > 0; });
+  fmt::print("suite {}: {} runs, {} already finished, {} thread(s); results in {}\n", spec.path,
+             total, done, jobs, out.string());
+
+  const auto start = std::chrono::steady_clock::now();
+  bool complete = run_units(phase1, store, jobs, "learning and landscapes", done, total, start);
+  if (complete) {
+    std::vector<Unit> phase2;
+    for (const LearningGroup& g : spec.groups) {
+      for (const std::string& source : spec.backends) {
+        for (const std::string& learner : g.learners) {
+          for (std::uint64_t seed : spec.seeds) {
+            const std::string key =
+                fmt::format("transfer/{}/{}/{}/{}", g.name, source, learner, seed);
+            if (!finished.count(key)) {
+              phase2.push_back(transfer_unit(catalog, spec, g, source, learner, seed, store));
+            }
+          }
+        }
+      }
+      if (g.name == spec.filmstrip_group) {
+        for (const std::string& backend : spec.backends) {
+          if (!finished.count("filmstrip/" + backend)) {
+            phase2.push_back(filmstrip_unit(catalog, spec, g, backend, store));
+          }
+        }
+      }
+    }
+    complete = run_units(phase2, store, jobs, "transfer and filmstrip", done, total, start);
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!complete) {
+    fmt::print("interrupted: {} of {} runs finished and kept in {}; rerun with --resume\n", done,
+               total, store_path.string());
+    return 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  store.set_meta("last_wall_seconds", fmt::format("{:.1f}", seconds));
+
+  export_csvs(store, spec, out / "csv");
+  const std::string figures_note = make_figures(args, spec, out);
+  ReportInputs inputs;
+  inputs.suite_path = spec.path;
+  inputs.suite_text = spec.text;
+  inputs.figures_dir = (out / "figures").string();
+  inputs.description = spec.description;
+  inputs.backends = spec.backends;
+  for (const LearningGroup& g : spec.groups) {
+    inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners});
+  }
+  inputs.landscape = spec.landscape.enabled;
+  inputs.landscape_text =
+      spec.landscape.enabled
+          ? fmt::format(
+                "θ_y ∈ [{}, {}], θ_θ ∈ [{}, {}], value grid {}, arrows every "
+                "{} from {} rollouts each with exploration variance {} "
+                "(erratum 3: with zero noise REINFORCE and PI² estimate "
+                "nothing; 0.001 is Fig. 5's value), experiment {}",
+                spec.landscape.y_min, spec.landscape.y_max, spec.landscape.theta_min,
+                spec.landscape.theta_max, spec.landscape.granularity,
+                spec.landscape.arrow_granularity, spec.landscape.arrow_rollouts,
+                spec.landscape.arrow_variance, spec.landscape.experiment_path)
+          : "";
+  inputs.seeds = spec.seeds;
+  inputs.figures_note = figures_note;
+  inputs.wall_seconds = seconds;
+  inputs.jobs = jobs;
+  write_report(store, inputs, (out / "report.md").string());
+  fmt::print("report: {}\n", (out / "report.md").string());
+  return 0;
+}
+
+}  // namespace peglab

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# `peglab suite`'s contract: a finished suite has its store, CSVs and report; a suite
+# killed with SIGKILL half-way and resumed ends with every run once and the same results
+# as an uninterrupted one; results do not depend on --jobs; bad input exits 2 before any
+# run; finished results are never overwritten.
+set -u
+peglab="$1"
+out="$2"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+suite="$here/mini_suite.toml"
+rm -rf "$out"
+mkdir -p "$out"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# uninterrupted, 2 jobs, without figures (an interpreter without matplotlib)
+"$peglab" suite "$suite" --out "$out/a" --jobs 2 --python /bin/false >"$out/a.log" 2>&1 ||
+  fail "suite a exited $? ($(tail -3 "$out/a.log"))"
+[ -f "$out/a/report.md" ] || fail "no report.md"
+grep -q "## Learning: dmp" "$out/a/report.md" || fail "report has no learning table"
+grep -q "## The seed report's claims, checked" "$out/a/report.md" || fail "report has no claims"
+grep -q "Figures were not made" "$out/a/report.md" || fail "report does not say figures are missing"
+for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry; do
+  [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
+done
+total=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM runs" 2>/dev/null || echo "?")
+
+# the same with 1 job: identical exports
+"$peglab" suite "$suite" --out "$out/b" --jobs 1 --python /bin/false >"$out/b.log" 2>&1 ||
+  fail "suite b exited $?"
+for f in "$out"/a/csv/*.csv; do
+  cmp -s "$f" "$out/b/csv/$(basename "$f")" || fail "--jobs 1 and 2 differ in $(basename "$f")"
+done
+
+# killed with SIGKILL after 5 commits, then resumed: identical exports, every run once
+PEGLAB_TEST_KILL_AFTER=5 "$peglab" suite "$suite" --out "$out/c" --jobs 2 --python /bin/false \
+  >"$out/c1.log" 2>&1
+status=$?
+[ "$status" = 137 ] || fail "the killed suite exited $status, expected 137 (SIGKILL)"
+[ -f "$out/c/report.md" ] && fail "a killed suite wrote a report"
+"$peglab" suite "$suite" --out "$out/c" --jobs 2 --python /bin/false >"$out/c2.log" 2>&1
+status=$?
+[ "$status" = 2 ] || fail "rerun without --resume exited $status, expected 2"
+"$peglab" suite "$suite" --out "$out/c" --jobs 2 --resume --python /bin/false >"$out/c3.log" 2>&1 ||
+  fail "resume exited $? ($(tail -3 "$out/c3.log"))"
+grep -q "already finished" "$out/c3.log" || fail "resume did not report finished runs"
+for f in "$out"/a/csv/*.csv; do
+  cmp -s "$f" "$out/c/csv/$(basename "$f")" || fail "killed+resumed differs in $(basename "$f")"
+done
+if command -v sqlite3 >/dev/null; then
+  resumed=$(sqlite3 "$out/c/results.sqlite" "SELECT COUNT(*), COUNT(DISTINCT key) FROM runs")
+  [ "$resumed" = "$total|$total" ] || fail "after resume runs are '$resumed', expected $total once each"
+fi
+
+# bad input: exit 2 naming file and line, before any run
+printf '[suite]\nbackends = ["box2d"]\nseedz = [1]\n' >"$out/bad.toml"
+"$peglab" suite "$out/bad.toml" --out "$out/d" >"$out/d.log" 2>&1
+status=$?
+[ "$status" = 2 ] || fail "bad key exited $status, expected 2"
+grep -q "bad.toml:3: unknown key 'seedz'" "$out/d.log" || fail "bad key message: $(cat "$out/d.log")"
+[ -e "$out/d/results.sqlite" ] && fail "a bad suite file created a store"
+printf '[suite]\nbackends = ["nosuch"]\n' >"$out/bad2.toml"
+"$peglab" suite "$out/bad2.toml" --out "$out/e" >"$out/e.log" 2>&1
+[ $? = 2 ] || fail "unknown backend did not exit 2"
+grep -q "bad2.toml:2: unknown backend 'nosuch'" "$out/e.log" || fail "unknown backend message: $(cat "$out/e.log")"
+
+# with figures, when matplotlib is there
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  "$peglab" suite "$suite" --out "$out/f" --jobs 2 >"$out/f.log" 2>&1 || fail "suite f exited $?"
+  for fig in fig1_filmstrip fig2_fd fig4_pi2 fig5_dmp; do
+    [ -s "$out/f/figures/$fig.png" ] || fail "figures/$fig.png missing"
+    grep -q "figures/$fig.png" "$out/f/report.md" || fail "report does not link $fig.png"
+  done
+fi
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures suite check(s) failed"
+  exit 1
+fi
+echo "suite contract: all checks passed"
