@@ -122,11 +122,18 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
 
   for (const std::string& name : file.subtables("learning")) {
     const std::string table = "learning." + name;
-    file.require_keys_in(table, {"experiment", "learners"});
+    file.require_keys_in(table, {"experiment", "learners", "max_iterations"});
     LearningGroup g;
     g.name = name;
     g.experiment = load_experiment(table, g.experiment_path);
     g.base = load_learning_problem(catalog, *g.experiment);
+    if (auto n = file.integer(table, "max_iterations")) {  // a budget for this suite only
+      if (*n < 1 || *n > 1000000) {
+        throw InputError(file.where(table, "max_iterations") +
+                         "'max_iterations' must be in [1, 1000000]");
+      }
+      g.base.max_iterations = static_cast<int>(*n);
+    }
     g.learners = grid_keys(file, table, "learners", {g.base.learner_name});
     for (const std::string& l : g.learners) {
       if (builtin_learners().find(l) == nullptr) {

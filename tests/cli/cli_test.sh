@@ -34,6 +34,15 @@ rows=$(($(wc -l <"$out/a.csv") - 1))
 expect_status 0 "pd rollout again" "$peglab" rollout --task peg_insertion --backend box2d --out "$out/b.csv"
 cmp -s "$out/a.csv" "$out/b.csv" || fail "two identical rollouts wrote different CSV"
 
+# every built backend: the same rollout twice gives byte-identical CSV, also after contacts
+for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on && !/not built/{print $1}'); do
+  expect_status 0 "pd rollout on $backend" "$peglab" rollout --backend "$backend" --out "$out/$backend.1.csv"
+  expect_status 0 "pd rollout on $backend again" "$peglab" rollout --backend "$backend" --out "$out/$backend.2.csv"
+  cmp -s "$out/$backend.1.csv" "$out/$backend.2.csv" || fail "$backend: two identical rollouts wrote different CSV"
+  awk -F, 'NR > 1 && $12 > 0 {found = 1} END {exit !found}' "$out/$backend.1.csv" ||
+    fail "$backend: the PD rollout saw no contact (the determinism check must cover contacts)"
+done
+
 expect_status 0 "forced rollout" "$peglab" rollout --policy dmp --set policy.theta_y=1.5
 expect_text "$out/stdout" "success: true" "the documented forcing inserts"
 
