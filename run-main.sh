@@ -5,14 +5,15 @@
 # results/seed_reproduction/report.md.
 #   ./run-main.sh          the quick preset (5 seeds, reduced budgets)
 #   ./run-main.sh --full   the full suite (experiments/seed_reproduction.toml, 10 seeds)
-# Further arguments go to `peglab suite` (e.g. --resume, --jobs 1, --out DIR).
+# Further arguments go to `peglab suite` (e.g. --resume, --jobs 1); OUT_DIR=... sets the
+# results folder.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 suite="$here/experiments/seed_reproduction_quick.toml"
-out="$here/results/seed_reproduction_quick"
+out="${OUT_DIR:-$here/results/seed_reproduction_quick}"
 if [ "${1:-}" = "--full" ]; then
   suite="$here/experiments/seed_reproduction.toml"
-  out="$here/results/seed_reproduction"
+  out="${OUT_DIR:-$here/results/seed_reproduction}"
   shift
 fi
 "$here/scripts/install-deps.sh"
@@ -20,7 +21,7 @@ fi
 peglab="${BUILD_DIR:-$here/build}/experiments/peglab"
 "$peglab" list
 echo
-if [ -e "$out/results.sqlite" ] && [[ " $* " != *" --resume "* ]] && [[ " $* " != *" --out "* ]]; then
+if [ -e "$out/results.sqlite" ] && [[ " $* " != *" --resume "* ]]; then
   # never overwrite finished results: keep the old folder under a dated name
   mv "$out" "$out.$(date +%Y%m%d-%H%M%S)"
 fi
