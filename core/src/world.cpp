@@ -18,6 +18,28 @@ double combined_friction(double friction_a, double friction_b) {
   return std::sqrt(friction_a * friction_b);
 }
 
+void validate_body_def(const BodyDef& def) {
+  const BoxShape& b = def.shape;
+  if (!(b.half_width > 0.0) || !(b.half_height > 0.0) || !std::isfinite(b.half_width) ||
+      !std::isfinite(b.half_height)) {
+    throw InputError("body '" + def.name + "': box half extents must be finite and > 0");
+  }
+  if (def.type == BodyType::dynamic && !(def.mass > 0.0 && std::isfinite(def.mass))) {
+    throw InputError("body '" + def.name + "': a dynamic body needs a finite mass > 0");
+  }
+  if (!(def.friction >= 0.0 && std::isfinite(def.friction)) ||
+      !(def.restitution >= 0.0 && def.restitution <= 1.0)) {
+    throw InputError("body '" + def.name +
+                     "': friction must be finite and >= 0, restitution in [0, 1]");
+  }
+  const Pose& p = def.pose;
+  const Twist& v = def.velocity;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta) ||
+      !std::isfinite(v.vx) || !std::isfinite(v.vy) || !std::isfinite(v.omega)) {
+    throw InputError("body '" + def.name + "': initial pose and velocity must be finite");
+  }
+}
+
 std::unique_ptr<World> BackendEntry::create(const ParamSet& values) const {
   if (!built || !make) {
     throw InputError("backend '" + name + "' was not built into this peglab: " + missing_hint);

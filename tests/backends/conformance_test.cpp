@@ -9,6 +9,7 @@
 
 #include "conformance.hpp"
 #include "peglab/backends/builtin.hpp"
+#include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/policies/dmp.hpp"
 #include "peglab/tasks/peg_insertion.hpp"
@@ -27,6 +28,12 @@ const BackendEntry& backend() {
 
 std::unique_ptr<World> make_world() { return backend().create(); }
 
+}  // namespace
+
+std::unique_ptr<World> make_world_for_validation() { return make_world(); }
+
+namespace {}  // namespace
+
 BodyDef free_box(double mass) {
   BodyDef def;
   def.name = "box";
@@ -34,6 +41,8 @@ BodyDef free_box(double mass) {
   def.mass = mass;
   return def;
 }
+
+namespace {
 
 bool bit_equal(const State& a, const State& b) {
   return std::memcmp(a.data(), b.data(), sizeof(double) * 6) == 0;
@@ -317,6 +326,26 @@ TEST_CASE("same_peg_episode_twice_is_bit_identical") {
   int contact_steps = 0;
   for (const ContactSummary& cs : a.trajectory.contacts) contact_steps += cs.count > 0;
   CHECK(contact_steps > 0);
+}
+
+}  // namespace peglab
+
+namespace peglab {
+
+TEST_CASE("bad_body_definitions_are_refused") {
+  auto world = make_world_for_validation();
+  BodyDef flat = free_box(1.0);
+  flat.shape.half_height = 0.0;
+  CHECK_THROWS_AS(world->add_body(flat), InputError);
+  BodyDef massless = free_box(0.0);
+  CHECK_THROWS_AS(world->add_body(massless), InputError);
+  BodyDef nan_pose = free_box(1.0);
+  nan_pose.pose.x = std::nan("");
+  CHECK_THROWS_AS(world->add_body(nan_pose), InputError);
+  BodyDef slippery = free_box(1.0);
+  slippery.friction = -0.1;
+  CHECK_THROWS_AS(world->add_body(slippery), InputError);
+  CHECK(world->body_count() == 0);
 }
 
 }  // namespace peglab

@@ -61,7 +61,7 @@ class Box2dWorld final : public World {
   explicit Box2dWorld(const Box2dSettings& settings) : settings_(settings) { rebuild(); }
 
   BodyId add_body(const BodyDef& def) override {
-    validate(def);
+    validate_body_def(def);
     defs_.push_back(def);
     bodies_.push_back(create(def));
     return BodyId{static_cast<std::uint32_t>(defs_.size() - 1)};
@@ -140,18 +140,6 @@ class Box2dWorld final : public World {
   std::size_t body_count() const override { return defs_.size(); }
 
  private:
-  static void validate(const BodyDef& def) {
-    if (!(def.shape.half_width > 0.0) || !(def.shape.half_height > 0.0)) {
-      throw InputError("body '" + def.name + "': box half extents must be > 0");
-    }
-    if (def.type == BodyType::dynamic && !(def.mass > 0.0)) {
-      throw InputError("body '" + def.name + "': a dynamic body needs mass > 0");
-    }
-    if (!(def.friction >= 0.0) || !(def.restitution >= 0.0 && def.restitution <= 1.0)) {
-      throw InputError("body '" + def.name + "': friction must be >= 0, restitution in [0, 1]");
-    }
-  }
-
   b2Body* create(const BodyDef& def) {
     b2BodyDef bd;
     bd.type = def.type == BodyType::dynamic ? b2_dynamicBody : b2_staticBody;

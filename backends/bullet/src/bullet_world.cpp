@@ -170,7 +170,7 @@ class BulletWorld final : public World {
   }
 
   BodyId add_body(const BodyDef& def) override {
-    validate(def);
+    validate_body_def(def);
     const BoxShape& s = def.shape;
     auto shape =
         std::make_unique<btBoxShape>(btVector3(s.half_width, s.half_height, z_half_thickness(s)));
@@ -255,20 +255,6 @@ class BulletWorld final : public World {
   std::size_t body_count() const override { return defs_.size(); }
 
  private:
-  static void validate(const BodyDef& def) {
-    if (!(def.shape.half_width > 0.0) || !(def.shape.half_height > 0.0) ||
-        !std::isfinite(def.shape.half_width) || !std::isfinite(def.shape.half_height)) {
-      throw InputError("body '" + def.name + "': box half extents must be finite and > 0");
-    }
-    if (def.type == BodyType::dynamic && !(def.mass > 0.0 && std::isfinite(def.mass))) {
-      throw InputError("body '" + def.name + "': a dynamic body needs a finite mass > 0");
-    }
-    if (!(def.friction >= 0.0 && std::isfinite(def.friction)) ||
-        !(def.restitution >= 0.0 && def.restitution <= 1.0)) {
-      throw InputError("body '" + def.name + "': friction must be >= 0, restitution in [0, 1]");
-    }
-  }
-
   /// Creates body i from its definition and adds it to the current world.
   void create(std::size_t i) {
     const BodyDef& def = defs_[i];

@@ -291,27 +291,11 @@ class MujocoWorld final : public World {
 
  private:
   static void validate(const BodyDef& def) {
-    if (!(def.shape.half_width > 0.0) || !(def.shape.half_height > 0.0) ||
-        !std::isfinite(def.shape.half_width) || !std::isfinite(def.shape.half_height)) {
-      throw InputError("body '" + def.name + "': box half extents must be finite and > 0");
-    }
-    if (def.type == BodyType::dynamic && !(def.mass > 0.0 && std::isfinite(def.mass))) {
-      throw InputError("body '" + def.name + "': a dynamic body needs a finite mass > 0");
-    }
-    if (!(def.friction >= 0.0 && std::isfinite(def.friction)) ||
-        !(def.restitution >= 0.0 && def.restitution <= 1.0)) {
-      throw InputError("body '" + def.name + "': friction must be >= 0, restitution in [0, 1]");
-    }
+    validate_body_def(def);
     if (def.restitution > 0.0) {
       throw InputError("body '" + def.name +
                        "': the mujoco backend has no restitution (its soft contacts set the "
                        "bounce through mujoco.timeconst and mujoco.dampratio); use restitution 0");
-    }
-    const Pose& p = def.pose;
-    const Twist& v = def.velocity;
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta) ||
-        !std::isfinite(v.vx) || !std::isfinite(v.vy) || !std::isfinite(v.omega)) {
-      throw InputError("body '" + def.name + "': initial pose and velocity must be finite");
     }
   }
 

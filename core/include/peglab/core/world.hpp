@@ -43,6 +43,11 @@ double box_inertia(const BoxShape& shape, double mass);
 /// produce exactly this value.
 double combined_friction(double friction_a, double friction_b);
 
+/// Checks what every backend needs of a definition: finite, positive half extents; a
+/// finite mass > 0 for a dynamic body; finite friction >= 0; restitution in [0, 1]; a
+/// finite initial pose and velocity. Throws InputError naming the body otherwise.
+void validate_body_def(const BodyDef& def);
+
 /// A small value handle naming a body inside one World.
 struct BodyId {
   std::uint32_t index = 0;
