@@ -30,6 +30,7 @@ add_test(NAME cli_contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:peglab>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 add_subdirectory(learners)
+add_subdirectory(real_task)
 
 add_test(NAME cli_suite
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_test.sh $<TARGET_FILE:peglab>

@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <limits>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/learners/builtin.hpp"
@@ -240,7 +241,10 @@ LearningResult run_learning(const LearningProblem& problem,
     record.rollouts = result.rollouts;
     record.theta = learner->parameters();
     // noise-free: the key is irrelevant, no noise is drawn
-    record.noise_free_cost = evaluator.run(record.theta, StreamKey{problem.seed}, true).cost;
+    const RolloutSample evaluation = evaluator.run(record.theta, StreamKey{problem.seed}, true);
+    // a diverged rollout stops early and its cost is a partial sum: never let it look good
+    record.noise_free_cost =
+        evaluation.diverged ? std::numeric_limits<double>::infinity() : evaluation.cost;
     record.success = evaluator.succeeded();
     if (on_iteration) on_iteration(record);
     result.records.push_back(record);

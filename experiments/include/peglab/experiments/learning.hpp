@@ -91,7 +91,7 @@ struct IterationRecord {
   long rollouts = 0;             ///< batch rollouts so far (noise-free ones not counted)
   double batch_mean_cost = 0.0;  ///< NaN at iteration 0 or when all were excluded
   int excluded = 0;              ///< diverged or non-finite samples in the batch
-  double noise_free_cost = 0.0;
+  double noise_free_cost = 0.0;  ///< infinite when that rollout diverged
   bool success = false;
   Eigen::VectorXd theta;
 };
