@@ -28,6 +28,7 @@ double quantile(std::vector<double> v, double q) {
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const auto hi = static_cast<std::size_t>(std::ceil(pos));
+  if (lo == hi || v[lo] == v[hi]) return v[lo];  // also keeps inf (a diverged run) from NaN
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
