@@ -35,3 +35,7 @@ if(PEGLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(PEGLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

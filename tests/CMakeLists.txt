@@ -35,3 +35,4 @@ add_subdirectory(real_task)
 add_test(NAME cli_suite
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_test.sh $<TARGET_FILE:peglab>
           ${CMAKE_CURRENT_BINARY_DIR}/suite_out)
+add_subdirectory(bench)

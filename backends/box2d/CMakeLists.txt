@@ -4,3 +4,8 @@ add_library(peglab::backend_box2d ALIAS peglab_backend_box2d)
 target_include_directories(peglab_backend_box2d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_backend_box2d PUBLIC peglab::core PRIVATE box2d::box2d)
 peglab_configure_target(peglab_backend_box2d)
+
+# The raw engine loop that peglab-bench compares peglab's rollouts with (bench/).
+if(PEGLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

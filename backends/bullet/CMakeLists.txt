@@ -36,3 +36,8 @@ target_compile_definitions(peglab_backend_bullet PRIVATE BT_USE_DOUBLE_PRECISION
 # Dynamics before Collision before LinearMath: the order static linking needs.
 target_link_libraries(peglab_backend_bullet PUBLIC peglab::core PRIVATE ${_peglab_bullet_libs})
 peglab_configure_target(peglab_backend_bullet)
+
+# The raw engine loop that peglab-bench compares peglab's rollouts with (bench/).
+if(PEGLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

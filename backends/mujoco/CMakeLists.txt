@@ -4,3 +4,8 @@ add_library(peglab::backend_mujoco ALIAS peglab_backend_mujoco)
 target_include_directories(peglab_backend_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_backend_mujoco PUBLIC peglab::core PRIVATE mujoco::mujoco)
 peglab_configure_target(peglab_backend_mujoco)
+
+# The raw engine loop that peglab-bench compares peglab's rollouts with (bench/).
+if(PEGLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
