@@ -78,6 +78,12 @@ bool ExperimentFile::has_table(const std::string& table) const {
   return find_table(impl_->root, table) != nullptr;
 }
 
+bool ExperimentFile::has_key(const std::string& table, const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  const toml::node* n = t != nullptr ? t->get(key) : nullptr;
+  return n != nullptr && !n->is_table();
+}
+
 std::vector<std::string> ExperimentFile::subtables(const std::string& table) const {
   std::vector<std::string> names;
   const toml::table* t = find_table(impl_->root, table);

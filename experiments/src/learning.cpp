@@ -41,15 +41,28 @@ std::vector<std::string> names_of(const auto& registry) {
   return names;
 }
 
-// Sets the policy's exploration and initial theta for the problem's learner.
-void prepare_policy(LearningProblem& p, double linear_variance) {
+// The policy for the problem's learner: [policy], then [policy.<learner>] over it (so
+// one file can give PI^2 and REINFORCE each the exploration noise that suits it), with
+// the exploration that learner needs, and the initial theta and groups from it.
+void resolve_policy(LearningProblem& p, const ExperimentFile& file) {
+  ParamSet params = p.policy_params;
+  const std::string learner_table = "policy." + p.learner_name;
+  file.apply(learner_table, params);
   if (p.policy_name == "dmp") {
+    p.dmp = dmp_config_from(params);
     p.dmp.exploration = exploration_for(p.learner_name);
+    // noise only where theta is learned: the other DOFs run their deterministic DMP
+    p.dmp.explored = {false, false, false};
+    for (const Dof d : p.dofs) p.dmp.explored[static_cast<std::size_t>(d)] = true;
     const DmpPolicy prototype(p.dmp);
     p.initial = dmp_parameters(prototype, p.dofs);
     p.groups = dmp_parameter_groups(prototype, p.dofs);
   } else {
-    p.linear.variance = Eigen::Vector3d::Constant(p.learner_name == "fd" ? 0.0 : linear_variance);
+    p.linear.stiffness = params.real("stiffness");
+    p.linear.damping = params.real("damping");
+    // FD perturbs theta itself and runs the policy without noise
+    p.linear.variance =
+        Eigen::Vector3d::Constant(p.learner_name == "fd" ? 0.0 : params.real("variance"));
     p.initial = LinearGaussianPolicy(p.linear).parameters();
     p.groups.clear();
   }
@@ -118,11 +131,29 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   p.learner_params = p.learner.default_params();
   file.apply("learner." + p.learner_name, p.learner_params);
 
-  double linear_variance = 0.0;
+  if (p.policy_name != "dmp" && p.policy_name != "linear_gaussian") {
+    throw InputError(file.where("experiment", "policy") + "unknown policy '" + p.policy_name +
+                     "' for learning; known: dmp, linear_gaussian");
+  }
+  p.policy_params = catalog.policies.at(p.policy_name).default_params();
+  file.apply("policy", p.policy_params);
+  // every [policy.<learner>] is checked now, not only the one this run uses, so a suite
+  // fails before its first run
+  file.require_subtables_in("policy", names_of(builtin_learners()));
+  std::vector<std::string> policy_tables = {"policy"};
+  for (const std::string& learner : file.subtables("policy")) {
+    policy_tables.push_back("policy." + learner);
+    ParamSet check = p.policy_params;
+    file.apply(policy_tables.back(), check);
+  }
+  for (const std::string& table : policy_tables) {
+    if (file.has_key(table, "exploration")) {
+      throw InputError(file.where(table, "exploration") +
+                       "'exploration' is chosen by the learner when learning (pi2: parameter "
+                       "space, reinforce: action space, fd: none); remove it");
+    }
+  }
   if (p.policy_name == "dmp") {
-    ParamSet policy_params = catalog.policies.at("dmp").default_params();
-    file.apply("policy", policy_params);
-    p.dmp = dmp_config_from(policy_params);
     for (const std::string& d : file.strings("experiment", "learned_dofs")
                                     .value_or(std::vector<std::string>{"y", "theta"})) {
       p.dofs.push_back(dof_from_name(file, d));
@@ -136,22 +167,11 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
     p.cost.state_cost = cost_params.real("state_cost");
     p.cost.control_cost = cost_params.real("control_cost");
     p.cost.terminal_cost = cost_params.real("terminal_cost");
-  } else if (p.policy_name == "linear_gaussian") {
-    if (file.has_table("cost")) {
-      throw InputError(file.where("cost", "") +
-                       "[cost] applies to the dmp policy; linear_gaussian uses eq. 2-3");
-    }
-    ParamSet policy_params = catalog.policies.at("linear_gaussian").default_params();
-    file.apply("policy", policy_params);
-    p.linear.stiffness = policy_params.real("stiffness");
-    p.linear.damping = policy_params.real("damping");
-    linear_variance = policy_params.real("variance");
-  } else {
-    throw InputError(file.where("experiment", "policy") + "unknown policy '" + p.policy_name +
-                     "' for learning; known: dmp, linear_gaussian");
+  } else if (file.has_table("cost")) {
+    throw InputError(file.where("cost", "") +
+                     "[cost] applies to the dmp policy; linear_gaussian uses eq. 2-3");
   }
-  p.linear.variance = Eigen::Vector3d::Constant(linear_variance);
-  prepare_policy(p, linear_variance);
+  resolve_policy(p, file);
   return p;
 }
 
@@ -162,9 +182,7 @@ LearningProblem with_learner(const LearningProblem& problem, const ExperimentFil
   p.learner = builtin_learners().at(learner);
   p.learner_params = p.learner.default_params();
   file.apply("learner." + learner, p.learner_params);
-  const double linear_variance =
-      problem.linear.variance.maxCoeff() > 0.0 ? problem.linear.variance.maxCoeff() : 0.0;
-  prepare_policy(p, linear_variance);
+  resolve_policy(p, file);
   return p;
 }
 

@@ -108,7 +108,12 @@ Action DmpPolicy::act(int step, const State& s, RandomStream& rng, double* recor
     double forcing = 0.0;
     double action_noise = 0.0;
     double* noise_out = record != nullptr ? record + d * (noise_width() + p) : nullptr;
-    switch (config_.exploration) {
+    const Exploration exploration =
+        config_.explored[static_cast<std::size_t>(d)] ? config_.exploration : Exploration::none;
+    if (noise_out) {
+      for (int j = 0; j < noise_width(); ++j) noise_out[j] = 0.0;
+    }
+    switch (exploration) {
       case Exploration::none:
         for (int j = 0; j < p; ++j) forcing += b[j] * theta[static_cast<std::size_t>(j)];
         break;

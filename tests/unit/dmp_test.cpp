@@ -114,6 +114,32 @@ TEST_CASE("dmp_parameter_exploration_records_noise_and_basis") {
   CHECK(record[0] == doctest::Approx(0.5 * again.normal()));
 }
 
+TEST_CASE("dmp_unexplored_dof_runs_its_deterministic_dmp") {
+  // the seed's eq. 55-57: theta_y and theta_theta are learned with noise, F_x is a plain PD
+  for (const Exploration exploration : {Exploration::parameter, Exploration::action}) {
+    CAPTURE(static_cast<int>(exploration));
+    DmpConfig c;
+    c.exploration = exploration;
+    c.variance = 0.25;
+    c.explored = {false, true, true};
+    DmpPolicy dmp{c};
+    PdPolicy pd(1.0, 0.5);
+    const EpisodeSpec e = episode();
+    dmp.begin_episode(e);
+    pd.begin_episode(e);
+    State s = e.initial_state;
+    s[0] = 0.3;  // away from g_x, so the PD part of x is not zero
+    RandomStream rng(StreamKey{5, 0, 0, 0});
+    double record[6];
+    const Action a = dmp.act(10, s, rng, record);
+    const Action b = pd.act(10, s, rng, nullptr);
+    CHECK(a[0] == b[0]);      // exactly the PD: no noise was added on x
+    CHECK(record[0] == 0.0);  // and none recorded
+    CHECK(record[2] != 0.0);  // y is explored
+    CHECK(a[1] != b[1]);
+  }
+}
+
 TEST_CASE("dmp_rejects_inconsistent_configs") {
   DmpConfig c;
   c.widths = {1.0, 2.0};

@@ -28,6 +28,8 @@ class ExperimentFile {
 
   /// Whether a table (dotted names for nested tables: "learner.pi2") is present.
   bool has_table(const std::string& table) const;
+  /// Whether table has a key (not a sub-table) of that name.
+  bool has_key(const std::string& table, const std::string& key) const;
   /// Names of the sub-tables of a table ("" for the top level), in file order.
   std::vector<std::string> subtables(const std::string& table) const;
   /// Fails on any key of the table (not a sub-table) that is not in allowed.

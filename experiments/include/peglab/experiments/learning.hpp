@@ -46,9 +46,10 @@ struct LearningProblem {
   std::vector<std::pair<std::string, ParamSet>> all_backend_settings;
   LearnerEntry learner;
   ParamSet learner_params;
-  std::vector<Dof> dofs;  ///< DMP: the DOFs whose forcing weights are learned
-  DmpConfig dmp;          ///< DMP: with the exploration the learner needs
-  DmpCostSpec cost;       ///< DMP: Q, R, terminal cost
+  ParamSet policy_params;  ///< [policy] over the policy's defaults; [policy.<learner>] not applied
+  std::vector<Dof> dofs;   ///< DMP: the DOFs whose forcing weights are learned
+  DmpConfig dmp;           ///< DMP: with the exploration the learner needs
+  DmpCostSpec cost;        ///< DMP: Q, R, terminal cost
   LinearGaussianConfig linear;
   Eigen::VectorXd initial;
   std::vector<int> groups;

@@ -35,6 +35,10 @@ struct DmpConfig {
   double final_phase = 0.01;  ///< z at the horizon, in (0, 1)
   Exploration exploration = Exploration::none;
   double variance = 0.001;  ///< Sigma = variance * I (per DOF), for the exploration modes
+  /// The DOFs that get exploration noise. Learning sets this to the learned DOFs, so a
+  /// DOF that is not learned runs its deterministic DMP (the seed's eq. 55 keeps F_x a
+  /// plain PD while theta_y and theta_theta are learned); its recorded noise is 0.
+  std::array<bool, kDofCount> explored{true, true, true};
 };
 
 class DmpPolicy final : public Policy {

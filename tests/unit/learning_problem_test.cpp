@@ -1,0 +1,112 @@
+// How an experiment file becomes a learning problem (experiments/src/learning.cpp):
+// [policy], [policy.<learner>] over it, the exploration each learner needs, and the
+// errors for tables and keys that cannot apply.
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/experiments/catalog.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+#include "peglab/experiments/learning.hpp"
+
+namespace peglab {
+namespace {
+
+std::string error_of(auto&& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The first backend this build has: the resolution does not depend on the engine, but it
+// creates one world to fail early on bad settings.
+std::string a_built_backend(const Catalog& catalog) {
+  for (const BackendEntry& b : catalog.backends.entries()) {
+    if (b.built) return b.name;
+  }
+  return "";
+}
+
+LearningOverrides learner(const std::string& name) {
+  LearningOverrides o;
+  o.learner = name;
+  return o;
+}
+
+std::string dmp_file(const std::string& backend, const std::string& extra) {
+  return "[experiment]\npolicy = \"dmp\"\nbackend = \"" + backend +
+         "\"\n[policy]\nvariance = 0.001\ntheta_y = 0.5\n" + extra;
+}
+
+}  // namespace
+
+TEST_CASE("learning_problem_policy_table_per_learner_overrides_the_shared_one") {
+  const Catalog catalog = builtin_catalog();
+  const std::string backend = a_built_backend(catalog);
+  REQUIRE_FALSE(backend.empty());
+  const ExperimentFile file = ExperimentFile::parse(
+      dmp_file(backend, "[policy.reinforce]\nvariance = 1e-5\n"), "per_learner.toml");
+
+  const LearningProblem pi2 = load_learning_problem(catalog, file, learner("pi2"));
+  CHECK(pi2.dmp.variance == 0.001);
+  CHECK(pi2.dmp.exploration == Exploration::parameter);
+
+  const LearningProblem reinforce = with_learner(pi2, file, "reinforce");
+  CHECK(reinforce.dmp.variance == 1e-5);
+  CHECK(reinforce.dmp.exploration == Exploration::action);
+  // the shared keys still apply: the initial theta_y comes from [policy]
+  REQUIRE(reinforce.initial.size() == 2);
+  CHECK(reinforce.initial[0] == 0.5);
+
+  // and back: with_learner starts from [policy], not from the previous learner's table
+  CHECK(with_learner(reinforce, file, "pi2").dmp.variance == 0.001);
+  CHECK(with_learner(reinforce, file, "fd").dmp.exploration == Exploration::none);
+}
+
+TEST_CASE("learning_problem_linear_policy_per_learner_variance_and_fd_without_noise") {
+  const Catalog catalog = builtin_catalog();
+  const std::string backend = a_built_backend(catalog);
+  REQUIRE_FALSE(backend.empty());
+  const ExperimentFile file = ExperimentFile::parse(
+      "[experiment]\npolicy = \"linear_gaussian\"\nbackend = \"" + backend +
+          "\"\n[policy]\nvariance = 10.0\n[policy.reinforce]\nvariance = 2.5\n",
+      "linear.toml");
+  const LearningProblem reinforce = load_learning_problem(catalog, file, learner("reinforce"));
+  CHECK(reinforce.linear.variance == Eigen::Vector3d::Constant(2.5));
+  // FD runs the policy without noise whatever the file says
+  CHECK(with_learner(reinforce, file, "fd").linear.variance == Eigen::Vector3d::Zero());
+}
+
+TEST_CASE("learning_problem_bad_policy_tables_name_file_line_and_key") {
+  const Catalog catalog = builtin_catalog();
+  const std::string backend = a_built_backend(catalog);
+  REQUIRE_FALSE(backend.empty());
+  auto load = [&](const std::string& text) {
+    const ExperimentFile file = ExperimentFile::parse(text, "bad.toml");
+    (void)load_learning_problem(catalog, file, learner("pi2"));
+  };
+  // a table for a learner that does not exist
+  std::string msg =
+      error_of([&] { load(dmp_file(backend, "[policy.reinforse]\nvariance = 1\n")); });
+  CHECK(msg.rfind("bad.toml:7: ", 0) == 0);
+  CHECK(msg.find("policy.reinforse") != std::string::npos);
+  // a mistyped key in another learner's table fails too, before any run
+  msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvarience = 1e-5\n")); });
+  CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
+  CHECK(msg.find("varience") != std::string::npos);
+  // out of range
+  msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvariance = -1\n")); });
+  CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
+  // the exploration space is the learner's to choose
+  msg = error_of([&] { load(dmp_file(backend, "exploration = 1\n")); });
+  CHECK(msg.rfind("bad.toml:7: ", 0) == 0);
+  CHECK(msg.find("'exploration'") != std::string::npos);
+  msg = error_of([&] { load(dmp_file(backend, "[policy.pi2]\nexploration = 2\n")); });
+  CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
+}
+
+}  // namespace peglab
