@@ -22,6 +22,8 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
                     "N rows of DeltaTheta, >= the parameter count; 0 = the parameter count"),
       real_param("divergence_penalty", 0.0, 0.0, 1e300,
                  "J-hat of an estimate with a diverged rollout; 0 = the batch's worst J-hat"),
+      real_param("max_step", 0.0, 0.0, 1e300,
+                 "longest update |delta theta| (direction kept; not in the seed); 0 = unbounded"),
   };
   fd.make = [](const ParamSet& p, const LearnerSetup& setup) -> std::unique_ptr<Learner> {
     FiniteDifferencesConfig c;
@@ -31,6 +33,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     c.perturbation = static_cast<Perturbation>(p.integer("perturbation"));
     c.perturbation_count = p.integer("perturbation_count");
     c.divergence_penalty = p.real("divergence_penalty");
+    c.max_step = p.real("max_step");
     return std::make_unique<FiniteDifferences>(setup.initial, c, setup.key);
   };
   registry.add(std::move(fd));
@@ -44,12 +47,15 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
       integer_param("batch_size", 5, 1, 1000000, "K rollouts per update (Table 1, Fig. 5)"),
       integer_param("baseline", 1, 0, 2,
                     "0 none, 1 scalar (eq. 31), 2 per component (Peters & Schaal 2008)"),
+      real_param("max_step", 0.0, 0.0, 1e300,
+                 "longest update |delta theta| (direction kept; not in the seed); 0 = unbounded"),
   };
   reinforce.make = [](const ParamSet& p, const LearnerSetup& setup) -> std::unique_ptr<Learner> {
     ReinforceConfig c;
     c.learning_rate = p.real("learning_rate");
     c.batch_size = p.integer("batch_size");
     c.baseline = static_cast<Baseline>(p.integer("baseline"));
+    c.max_step = p.real("max_step");
     return std::make_unique<Reinforce>(setup.initial, c);
   };
   registry.add(std::move(reinforce));

@@ -36,6 +36,20 @@ void add_message(UpdateInfo& info, const std::string& sentence) {
   info.message += sentence;
 }
 
+Eigen::VectorXd bounded_step(const Eigen::VectorXd& step, double max_step, UpdateInfo& info) {
+  const double norm = step.norm();
+  if (!(max_step > 0.0) || !(norm > max_step)) return step;
+  add_message(info,
+              fmt::format("step of length {:.6g} shortened to max_step {:.6g}", norm, max_step));
+  return step * (max_step / norm);
+}
+
+void check_max_step(std::string_view learner, double max_step) {
+  if (!(std::isfinite(max_step) && max_step >= 0.0)) {
+    throw InputError(fmt::format("learner '{}': max_step must be finite and >= 0", learner));
+  }
+}
+
 void apply_update(Eigen::VectorXd& theta, const Eigen::VectorXd& update, UpdateInfo& info) {
   info.update = Eigen::VectorXd::Zero(theta.size());
   info.updated = false;

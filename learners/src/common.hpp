@@ -20,6 +20,14 @@ void check_batch_size(std::string_view learner, std::size_t got, std::size_t exp
 /// info.update and, on refusal, info.message. Never lets a NaN or infinity into theta.
 void apply_update(Eigen::VectorXd& theta, const Eigen::VectorXd& update, UpdateInfo& info);
 
+/// The step a gradient learner takes: step itself, or, when max_step > 0 and the step is
+/// longer (Euclidean norm), step shortened to max_step with its direction kept (noted in
+/// info.message). max_step = 0 is eq. 21 as written.
+Eigen::VectorXd bounded_step(const Eigen::VectorXd& step, double max_step, UpdateInfo& info);
+
+/// Throws InputError unless max_step is finite and >= 0.
+void check_max_step(std::string_view learner, double max_step);
+
 /// Appends a sentence to info.message.
 void add_message(UpdateInfo& info, const std::string& sentence);
 

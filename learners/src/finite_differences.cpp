@@ -28,6 +28,7 @@ FiniteDifferences::FiniteDifferences(Eigen::VectorXd initial, FiniteDifferencesC
   if (!(config_.divergence_penalty >= 0.0 && std::isfinite(config_.divergence_penalty))) {
     throw InputError("learner 'fd': divergence_penalty must be finite and >= 0");
   }
+  detail::check_max_step("fd", config_.max_step);
   count_ = config_.perturbation_count == 0 ? l : config_.perturbation_count;
   if (count_ < l) {
     throw InputError(fmt::format(
@@ -167,7 +168,8 @@ UpdateInfo FiniteDifferences::tell(const std::vector<RolloutSample>& batch) {
     return info;
   }
   info.gradient = g;
-  detail::apply_update(theta_, -config_.learning_rate * g, info);
+  detail::apply_update(
+      theta_, detail::bounded_step(-config_.learning_rate * g, config_.max_step, info), info);
   return info;
 }
 

@@ -16,6 +16,7 @@ Reinforce::Reinforce(Eigen::VectorXd initial, ReinforceConfig config)
   if (!(config_.learning_rate >= 0.0 && std::isfinite(config_.learning_rate))) {
     throw InputError("learner 'reinforce': learning_rate must be finite and >= 0");
   }
+  detail::check_max_step("reinforce", config_.max_step);
 }
 
 void Reinforce::set_parameters(const Eigen::VectorXd& theta) {
@@ -113,7 +114,8 @@ UpdateInfo Reinforce::tell(const std::vector<RolloutSample>& batch) {
     return info;
   }
   info.gradient = g;
-  detail::apply_update(theta_, -config_.learning_rate * g, info);
+  detail::apply_update(
+      theta_, detail::bounded_step(-config_.learning_rate * g, config_.max_step, info), info);
   return info;
 }
 

@@ -8,7 +8,8 @@ add_executable(peglab_learner_tests
   divergence_test.cpp
   samples_test.cpp
   linear_gaussian_test.cpp
-  builtin_test.cpp)
+  builtin_test.cpp
+  step_bound_test.cpp)
 target_link_libraries(peglab_learner_tests PRIVATE
   peglab::learners peglab::policies peglab::core doctest::doctest)
 peglab_configure_target(peglab_learner_tests)

@@ -41,6 +41,16 @@ TEST_CASE("builtin_learner_params_reach_the_config") {
   reinforce.set("batch_size", 7);
   CHECK(registry.at("reinforce").make(reinforce, setup)->ask().size() == 7u);
   CHECK_THROWS_AS(reinforce.set("baseline", 3), InputError);  // out of range
+  // max_step reaches the learner: a long step from theta = 0 is cut to 0.25
+  reinforce.set("batch_size", 1);
+  reinforce.set("learning_rate", 1.0);
+  reinforce.set("baseline", 0);
+  reinforce.set("max_step", 0.25);
+  RolloutSample sample;
+  sample.cost = 4.0;
+  sample.score = Eigen::Vector2d(3.0, 4.0);
+  CHECK(registry.at("reinforce").make(reinforce, setup)->tell({sample}).update.norm() ==
+        doctest::Approx(0.25));
   ParamSet pi2 = registry.at("pi2").default_params();
   CHECK(pi2.real("h") == 10.0);
   CHECK(pi2.real("control_cost") == 1.0);

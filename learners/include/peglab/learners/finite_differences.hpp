@@ -46,6 +46,9 @@ struct FiniteDifferencesConfig {
   Perturbation perturbation = Perturbation::axis;
   int perturbation_count = 0;       ///< N, >= l; 0 means N = l
   double divergence_penalty = 0.0;  ///< > 0: fixed J-hat for a diverged estimate; 0: see above
+  /// > 0: an update longer than this (Euclidean norm) is shortened to it, its direction
+  /// kept (not in the seed); 0: eq. 21 as written
+  double max_step = 0.0;
 };
 
 class FiniteDifferences final : public Learner {

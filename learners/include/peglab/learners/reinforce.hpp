@@ -33,6 +33,9 @@ struct ReinforceConfig {
   double learning_rate = 1e-8;  ///< eta (Table 1: 1e-8 for the DMP, Table 2: 1e-5 linear)
   int batch_size = 5;           ///< K rollouts per update (Table 1, Fig. 5)
   Baseline baseline = Baseline::scalar;
+  /// > 0: an update longer than this (Euclidean norm) is shortened to it, its direction
+  /// kept (not in the seed; see experiments/seed_dmp.toml for why it is there); 0: eq. 32
+  double max_step = 0.0;
 };
 
 class Reinforce final : public Learner {
