@@ -606,8 +606,9 @@ BackendEntry mujoco_backend() {
   e.description = "MuJoCo 2.2.2: double, soft contacts, slide-x/slide-y/hinge-z joints";
   e.settings = {
       real_param("timeconst", 0.0, 0.0, 10.0,
-                 "contact solref[0]: soft-contact time constant [s], >= 2 dt; 0 (default) = 4 dt "
-                 "of the step in use (2 dt bounces and chatters more)"),
+                 "contact solref[0]: soft-contact time constant [s], >= 2 dt; 0 (default) = 2 dt "
+                 "of the step in use, the stiffest MuJoCo allows (peg task: 7 mm deepest "
+                 "penetration, 37 mm at 4 dt)"),
       real_param("dampratio", 1.5, 0.01, 100.0,
                  "contact solref[1]: damping ratio (1 = critical); 1.5 rebounds 6-8% of an "
                  "impact speed (1: 12-15%), sink grows with its square"),
