@@ -12,6 +12,7 @@
 #include "peglab/core/rollout.hpp"
 #include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/learn.hpp"
+#include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/settings.hpp"
 #include "peglab/experiments/suite.hpp"
 
@@ -37,6 +38,11 @@ void print_list(const Catalog& catalog, bool with_params) {
   for (const PolicyEntry& p : catalog.policies.entries()) {
     fmt::print("  {:<16} {}\n", p.name, p.description);
     if (with_params) fmt::print("{}", p.default_params().describe());
+  }
+  fmt::print("learners (experiment files' [learner.<name>]):\n");
+  for (const LearnerEntry& l : builtin_learners().entries()) {
+    fmt::print("  {:<16} {}\n", l.name, l.description);
+    if (with_params) fmt::print("{}", l.default_params().describe());
   }
 }
 
@@ -248,7 +254,7 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
 
   bool with_params = false;
-  CLI::App* list = app.add_subcommand("list", "list backends, tasks and policies");
+  CLI::App* list = app.add_subcommand("list", "list backends, tasks, policies and learners");
   list->add_flag("--params", with_params, "also list every parameter with default and range");
 
   RolloutArgs rollout_args;

@@ -22,6 +22,7 @@ expect_text() {  # file pattern description
 expect_status 0 "list" "$peglab" list
 expect_text "$out/stdout" "box2d" "list shows box2d"
 expect_text "$out/stdout" "peg_insertion" "list shows the peg task"
+expect_text "$out/stdout" "reinforce" "list shows the learners"
 
 expect_status 0 "pd rollout" "$peglab" rollout --task peg_insertion --backend box2d --out "$out/a.csv"
 expect_text "$out/stdout" "success: false" "PD alone jams"
