@@ -12,7 +12,7 @@ add_library(peglab::experiments ALIAS peglab_experiments)
 target_include_directories(peglab_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_experiments
   PUBLIC peglab::core peglab::policies peglab::learners
-  PRIVATE peglab::backends peglab::task_peg_insertion fmt::fmt
+  PRIVATE peglab::backends peglab::task_peg_insertion peglab::task_push_box fmt::fmt
           CLI11::CLI11 tomlplusplus::tomlplusplus TBB::tbb SQLite::SQLite3)
 target_compile_definitions(peglab_experiments PRIVATE
   PEGLAB_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_suite.py")

@@ -3,6 +3,7 @@
 #include "peglab/backends/builtin.hpp"
 #include "peglab/policies/builtin.hpp"
 #include "peglab/tasks/peg_insertion.hpp"
+#include "peglab/tasks/push_box.hpp"
 
 namespace peglab {
 
@@ -10,6 +11,7 @@ Catalog builtin_catalog() {
   Catalog catalog;
   register_builtin_backends(catalog.backends);
   catalog.tasks.add(peg_insertion_task());
+  catalog.tasks.add(push_box_task());
   register_builtin_policies(catalog.policies);
   return catalog;
 }

@@ -42,6 +42,11 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   cmp -s "$out/$backend.1.csv" "$out/$backend.2.csv" || fail "$backend: two identical rollouts wrote different CSV"
   awk -F, 'NR > 1 && $12 > 0 {found = 1} END {exit !found}' "$out/$backend.1.csv" ||
     fail "$backend: the PD rollout saw no contact (the determinism check must cover contacts)"
+  # the example task plugin (tasks/push_box, README "Adding a task") runs on every engine
+  expect_status 0 "push_box on $backend" "$peglab" rollout --task push_box --backend "$backend"
+  expect_text "$out/stdout" "success: true" "$backend: PD pushes the box to its goal"
+  expect_status 0 "push_box far on $backend" "$peglab" rollout --task push_box --backend "$backend" --set mass=8
+  expect_text "$out/stdout" "success: false" "$backend: a heavy box is still on its way at the horizon"
 done
 
 expect_status 0 "forced rollout" "$peglab" rollout --policy dmp --set policy.theta_y=1.5
