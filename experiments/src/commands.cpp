@@ -295,6 +295,9 @@ int run_cli(int argc, char** argv) {
   learn->add_option("--learner", learn_args.learner,
                     "overrides [experiment] learner: fd, reinforce, pi2");
   learn->add_option("--seed", learn_args.seed, "overrides [experiment] seed");
+  learn->add_option("--set", learn_args.sets,
+                    "table.key=value, as if the file said it (repeatable): e.g. "
+                    "learner.reinforce.max_step=0, policy.variance=0.01, task.horizon=200");
   learn
       ->add_option("--jobs", learn_args.jobs,
                    "threads for a batch's rollouts (results do not depend on it)")

@@ -61,7 +61,46 @@ std::string qualified(const std::string& table, const std::string& key) {
 
 }  // namespace
 
+void ExperimentFile::set(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  const std::string dotted = assignment.substr(0, eq);
+  if (eq == std::string::npos || dotted.empty() || dotted.front() == '.' || dotted.back() == '.' ||
+      dotted.find("..") != std::string::npos) {
+    throw InputError("--set " + assignment + ": expected table.key=value");
+  }
+  const std::string text = assignment.substr(eq + 1);
+  // the value as TOML, else as a plain string
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("value", text);
+  }
+  toml::table* t = &impl_->root;
+  std::size_t start = 0;
+  for (std::size_t dot = dotted.find('.'); dot != std::string::npos;
+       dot = dotted.find('.', start)) {
+    const std::string part = dotted.substr(start, dot - start);
+    const std::string so_far = dotted.substr(0, dot);
+    if (!t->contains(part)) {
+      t->insert_or_assign(part, toml::table{});
+      overrides_.emplace_back(so_far, assignment);
+    }
+    t = t->get_as<toml::table>(part);
+    if (t == nullptr) {
+      throw InputError(fmt::format("--set {}: '{}' is a value, not a table", assignment, so_far));
+    }
+    start = dot + 1;
+  }
+  t->insert_or_assign(dotted.substr(start), *parsed.get("value"));
+  overrides_.emplace_back(dotted, assignment);
+}
+
 std::string ExperimentFile::where(const std::string& table, const std::string& key) const {
+  const std::string name = key.empty() ? table : qualified(table, key);
+  for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+    if (it->first == name) return "--set " + it->second + ": ";
+  }
   const toml::table* t = find_table(impl_->root, table);
   std::uint32_t line = 0;
   if (t != nullptr) {

@@ -12,7 +12,8 @@
 namespace peglab {
 
 int run_learn(const Catalog& catalog, const LearnArgs& args) {
-  const ExperimentFile file = ExperimentFile::load(args.experiment);
+  ExperimentFile file = ExperimentFile::load(args.experiment);
+  for (const std::string& assignment : args.sets) file.set(assignment);
   LearningProblem problem =
       load_learning_problem(catalog, file, {args.backend, args.learner, args.seed});
   if (args.jobs) problem.jobs = *args.jobs;

@@ -95,6 +95,14 @@ expect_text "$out/stderr" "range.toml:2: " "learn names the line of a bad value"
 expect_status 2 "learn unknown learner" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner nosuch
 expect_text "$out/stderr" "known learners: fd, pi2, reinforce" "unknown learner lists the known ones"
 
+# --set: a key as if the file said it; a bad one names the override
+expect_status 0 "learn --set" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner fd \
+  --set experiment.max_iterations=2 --set learner.fd.max_step=0 --out "$out/learn_set"
+expect_text "$out/stdout" "not learned within 2 iterations" "--set reaches [experiment]"
+expect_status 2 "learn --set unknown key" "$peglab" learn "$here/experiments/seed_dmp.toml" \
+  --set learner.pi2.hh=3
+expect_text "$out/stderr" "--set learner.pi2.hh=3: unknown key 'hh'" "--set names the override and key"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures CLI contract check(s) failed"
   exit 1

@@ -88,3 +88,44 @@ TEST_CASE("experiment_file_missing_file_is_an_input_error") {
 }
 
 }  // namespace peglab
+
+namespace peglab {
+
+TEST_CASE("experiment_file_set_overrides_and_creates_keys_as_if_the_file_said_them") {
+  ExperimentFile f = ExperimentFile::parse(kFile, "demo.toml");
+  f.set("task.horizon=250");           // an existing key
+  f.set("experiment.backend=bullet");  // a bare word is a string
+  f.set("experiment.seeds=[4, 5]");    // TOML values
+  f.set("learner.pi2.h=5");            // tables are created
+  CHECK(f.string("experiment", "backend") == "bullet");
+  CHECK(f.integers("experiment", "seeds") == std::vector<std::int64_t>{4, 5});
+  CHECK(f.has_table("learner.pi2"));
+  CHECK(f.reals("learner.pi2", "h") == std::vector<double>{5.0});
+  ParamSet p = task_params();
+  f.apply("task", p);
+  CHECK(p.integer("horizon") == 250);
+  CHECK(p.real("slot_width") == 1.2);  // the file's other keys stay
+}
+
+TEST_CASE("experiment_file_errors_about_an_override_name_the_override") {
+  ExperimentFile f = ExperimentFile::parse(kFile, "demo.toml");
+  f.set("task.horizon=5000");
+  ParamSet p = task_params();
+  std::string msg = error_of([&] { f.apply("task", p); });
+  CHECK(msg.rfind("--set task.horizon=5000: ", 0) == 0);
+  CHECK(msg.find("[1, 1000]") != std::string::npos);
+  f.set("extra.key=1");
+  msg = error_of([&] { f.require_subtables_in("", {"experiment", "task"}); });
+  CHECK(msg.rfind("--set extra.key=1: ", 0) == 0);
+  CHECK(msg.find("[extra]") != std::string::npos);
+  // a key the file has keeps its file line when another key is overridden
+  msg = error_of([&] { f.require_keys_in("task", {"horizon"}); });
+  CHECK(msg.rfind("demo.toml:6: ", 0) == 0);
+  CHECK(error_of([&] { f.set("no_equals_sign"); }).find("expected table.key=value") !=
+        std::string::npos);
+  CHECK(error_of([&] { f.set("experiment.task.x=1"); }).find("is a value, not a table") !=
+        std::string::npos);
+  CHECK(error_of([&] { f.set(".x=1"); }).find("expected table.key=value") != std::string::npos);
+}
+
+}  // namespace peglab

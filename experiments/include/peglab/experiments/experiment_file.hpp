@@ -26,6 +26,14 @@ class ExperimentFile {
 
   const std::string& path() const { return path_; }
 
+  /// A command-line override "table.key=value" (dotted tables: "learner.pi2.h=5"), set
+  /// as if the file said it. The value is read as TOML ("5", "1e-6", "true", "[1, 2]",
+  /// "\"bullet\""); anything else is taken as a string, so "experiment.backend=bullet"
+  /// works unquoted. Errors about an overridden key or a table the override created name
+  /// "--set <assignment>" instead of a file line. InputError on "key" without "=" or a
+  /// path through a value that is not a table.
+  void set(const std::string& assignment);
+
   /// Whether a table (dotted names for nested tables: "learner.pi2") is present.
   bool has_table(const std::string& table) const;
   /// Whether table has a key (not a sub-table) of that name.
@@ -63,6 +71,8 @@ class ExperimentFile {
   ExperimentFile(std::string path, std::unique_ptr<Impl> impl);
   std::string path_;
   std::unique_ptr<Impl> impl_;
+  /// dotted names set or created by set(), with the assignment that did it
+  std::vector<std::pair<std::string, std::string>> overrides_;
 };
 
 }  // namespace peglab

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "peglab/core/catalog.hpp"
 
@@ -16,6 +17,7 @@ struct LearnArgs {
   std::optional<std::string> learner;  ///< overrides [experiment] learner
   std::optional<std::uint64_t> seed;   ///< overrides [experiment] seed
   std::optional<int> jobs;             ///< threads for a batch's rollouts
+  std::vector<std::string> sets;       ///< "table.key=value" overrides of the file
   std::string out = "results/learn";   ///< directory for learn.csv
 };
 
