@@ -183,6 +183,15 @@ std::optional<std::int64_t> ExperimentFile::integer(const std::string& table,
       fmt::format("{}'{}' must be an integer", where(table, key), qualified(table, key)));
 }
 
+std::optional<bool> ExperimentFile::boolean(const std::string& table,
+                                            const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  if (auto v = t->get_as<bool>(key)) return v->get();
+  throw InputError(
+      fmt::format("{}'{}' must be true or false", where(table, key), qualified(table, key)));
+}
+
 std::optional<std::vector<std::string>> ExperimentFile::strings(const std::string& table,
                                                                 const std::string& key) const {
   const toml::table* t = find_table(impl_->root, table);

@@ -44,8 +44,14 @@ int run_learn(const Catalog& catalog, const LearnArgs& args) {
   });
   if (std::fclose(csv) != 0) throw RunError("cannot write '" + csv_path + "'");
   const int iterations = result.records.empty() ? 0 : result.records.back().iteration;
-  if (result.learned) {
+  if (result.learned && problem.stop_when_learned) {
     fmt::print("task learned after {} iterations and {} rollouts\n", iterations, result.rollouts);
+  } else if (result.learned) {
+    fmt::print(
+        "task first learned after {} iterations and {} rollouts; ran {} iterations ({} rollouts), "
+        "last noise-free cost {:.6g}, success {}\n",
+        result.iterations_to_success, result.rollouts_to_success, iterations, result.rollouts,
+        result.records.back().noise_free_cost, result.records.back().success);
   } else {
     fmt::print("not learned within {} iterations ({} rollouts); last noise-free cost {:.6g}\n",
                problem.max_iterations, result.rollouts,

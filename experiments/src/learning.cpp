@@ -14,9 +14,9 @@
 namespace peglab {
 namespace {
 
-const std::vector<std::string> kExperimentKeys = {"task",           "backend",      "policy",
-                                                  "learner",        "seed",         "jobs",
-                                                  "max_iterations", "learned_dofs", "description"};
+const std::vector<std::string> kExperimentKeys = {
+    "task", "backend",        "policy",       "learner",           "seed",
+    "jobs", "max_iterations", "learned_dofs", "stop_when_learned", "description"};
 
 Dof dof_from_name(const ExperimentFile& file, const std::string& name) {
   if (name == "x") return Dof::x;
@@ -112,6 +112,7 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
                      "'max_iterations' must be in [1, 1000000]");
   }
   p.jobs = static_cast<int>(jobs);
+  p.stop_when_learned = file.boolean("experiment", "stop_when_learned").value_or(true);
   p.max_iterations = static_cast<int>(max_iterations);
 
   const TaskEntry& task_entry = catalog.tasks.at(p.task_name);
@@ -266,10 +267,13 @@ LearningResult run_learning(const LearningProblem& problem,
     record.success = evaluator.succeeded();
     if (on_iteration) on_iteration(record);
     result.records.push_back(record);
-    if (record.success) {  // the stop rule: a noise-free rollout succeeds
+    if (record.success && !result.learned) {
       result.learned = true;
-      break;
+      result.iterations_to_success = iteration;
+      result.rollouts_to_success = result.rollouts;
+      result.learned_theta = record.theta;
     }
+    if (record.success && problem.stop_when_learned) break;  // the stop rule
   }
   return result;
 }

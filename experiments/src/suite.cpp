@@ -312,8 +312,11 @@ Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::st
         "learning_runs",
         {{key, group, problem.policy_name, problem.backend_name, problem.learner_name,
           static_cast<long long>(problem.seed), static_cast<long long>(r.learned),
-          r.learned ? StoreValue{static_cast<long long>(r.rollouts)} : StoreValue{},
-          static_cast<long long>(last.iteration), last.noise_free_cost, join_theta(last.theta)}}};
+          r.learned ? StoreValue{static_cast<long long>(r.rollouts_to_success)} : StoreValue{},
+          static_cast<long long>(last.iteration), last.noise_free_cost,
+          // the learned policy (the first that succeeded) is what transfer and the
+          // filmstrip run; with the default stop rule it is also the last theta
+          join_theta(r.learned ? r.learned_theta : last.theta)}}};
     return {iterations, run};
   };
   return u;

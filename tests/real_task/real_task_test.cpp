@@ -93,6 +93,23 @@ TEST_CASE("real_task_fd_lowers_the_cost_of_the_seed_dmp_problem_and_learns") {
   CHECK(final_cost(run) < 0.5 * initial_cost(run));
 }
 
+TEST_CASE("real_task_without_the_stop_rule_the_run_goes_on_and_notes_its_first_success") {
+  // stop_when_learned = false: FD (the same run for every seed) first succeeds at
+  // iteration 21 after 84 rollouts, as above, then runs on to max_iterations
+  LearningProblem problem = problem_from("seed_dmp.toml", "fd", 1);
+  problem.stop_when_learned = false;
+  problem.max_iterations = 25;
+  const LearningResult run = run_learning(problem, {});
+  CHECK(run.learned);
+  REQUIRE(run.records.size() == 26u);  // iterations 0-25
+  CHECK(run.iterations_to_success == 21);
+  CHECK(run.rollouts_to_success == 84);
+  CHECK(run.rollouts == 100);
+  CHECK(run.learned_theta == run.records[21].theta);
+  CHECK(run.records[21].success);
+  CHECK_FALSE(run.records[20].success);
+}
+
 TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns") {
   // Measured, seeds 1-10: learned on 10/10 in 5-345 rollouts, median 42, quartiles
   // 24-95 (seeds 1-20: 20/20). Seed 1: 4 iterations, 20 rollouts, cost 13853 -> 10271.

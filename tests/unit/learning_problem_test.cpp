@@ -81,6 +81,23 @@ TEST_CASE("learning_problem_linear_policy_per_learner_variance_and_fd_without_no
   CHECK(with_learner(reinforce, file, "fd").linear.variance == Eigen::Vector3d::Zero());
 }
 
+TEST_CASE("learning_problem_stop_rule_is_a_named_key") {
+  const Catalog catalog = builtin_catalog();
+  const std::string backend = a_built_backend(catalog);
+  REQUIRE_FALSE(backend.empty());
+  const std::string head = "[experiment]\nbackend = \"" + backend + "\"\n";
+  CHECK(load_learning_problem(catalog, ExperimentFile::parse(head, "a.toml")).stop_when_learned);
+  CHECK_FALSE(load_learning_problem(
+                  catalog, ExperimentFile::parse(head + "stop_when_learned = false\n", "b.toml"))
+                  .stop_when_learned);
+  const std::string msg = error_of([&] {
+    (void)load_learning_problem(catalog,
+                                ExperimentFile::parse(head + "stop_when_learned = 1\n", "c.toml"));
+  });
+  CHECK(msg.rfind("c.toml:3: ", 0) == 0);
+  CHECK(msg.find("true or false") != std::string::npos);
+}
+
 TEST_CASE("learning_problem_bad_policy_tables_name_file_line_and_key") {
   const Catalog catalog = builtin_catalog();
   const std::string backend = a_built_backend(catalog);

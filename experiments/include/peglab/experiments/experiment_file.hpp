@@ -48,6 +48,7 @@ class ExperimentFile {
 
   std::optional<std::string> string(const std::string& table, const std::string& key) const;
   std::optional<std::int64_t> integer(const std::string& table, const std::string& key) const;
+  std::optional<bool> boolean(const std::string& table, const std::string& key) const;
   /// A string or an array of strings.
   std::optional<std::vector<std::string>> strings(const std::string& table,
                                                   const std::string& key) const;

@@ -5,7 +5,8 @@
 //   iteration 0: evaluate theta_0 without noise;
 //   each further iteration: thetas = ask(); rollout k of the batch with the stream
 //   (seed, run, iteration, k); tell(batch); evaluate the new theta without noise;
-//   stop when that noise-free rollout succeeds ("task learned") or at max_iterations.
+//   stop when that noise-free rollout succeeds ("task learned") or at max_iterations;
+//   with stop_when_learned = false, go on to max_iterations and note the first success.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -56,6 +57,7 @@ struct LearningProblem {
   std::uint64_t seed = 1;
   std::uint64_t run = 0;  ///< the run index in the random-stream key
   int max_iterations = 100;
+  bool stop_when_learned = true;  ///< the stop rule: end at the first noise-free success
   int jobs = 1;
 
   const ParamSet& settings_for(const std::string& backend_name) const;
@@ -99,9 +101,14 @@ struct IterationRecord {
 
 struct LearningResult {
   std::vector<IterationRecord> records;
-  bool learned = false;
+  bool learned = false;  ///< a noise-free rollout succeeded at some iteration
   bool stopped = false;  ///< interrupted through the stop flag
-  long rollouts = 0;
+  long rollouts = 0;     ///< batch rollouts in the whole run
+  /// At the first success (when learned): the iteration, the batch rollouts used until
+  /// then, and theta. With stop_when_learned these are the run's last.
+  int iterations_to_success = 0;
+  long rollouts_to_success = 0;
+  Eigen::VectorXd learned_theta;
 };
 
 /// The loop above. on_iteration (may be empty) sees every record as it is made; stop
