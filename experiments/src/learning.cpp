@@ -129,6 +129,12 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   }
   p.backend_settings = p.settings_for(p.backend_name);
   (void)p.backend->create(p.backend_settings);  // fail early: not built, bad settings
+  // every [learner.<name>] is checked, not only this run's, so a typo in another
+  // learner's table is found now
+  for (const std::string& name : file.subtables("learner")) {
+    ParamSet check = builtin_learners().at(name).default_params();
+    file.apply("learner." + name, check);
+  }
   p.learner_params = p.learner.default_params();
   file.apply("learner." + p.learner_name, p.learner_params);
 

@@ -115,6 +115,10 @@ TEST_CASE("learning_problem_bad_policy_tables_name_file_line_and_key") {
   msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvarience = 1e-5\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
   CHECK(msg.find("varience") != std::string::npos);
+  // and in another learner's [learner.<name>] table
+  msg = error_of([&] { load(dmp_file(backend, "[learner.fd]\ndelat = 0.1\n")); });
+  CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
+  CHECK(msg.find("delat") != std::string::npos);
   // out of range
   msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvariance = -1\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
