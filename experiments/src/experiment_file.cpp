@@ -251,12 +251,14 @@ std::optional<std::vector<double>> ExperimentFile::reals(const std::string& tabl
                                where(table, key), qualified(table, key)));
 }
 
-void ExperimentFile::apply(const std::string& table, ParamSet& params) const {
+void ExperimentFile::apply(const std::string& table, ParamSet& params,
+                           const std::vector<std::string>& elsewhere) const {
   const toml::table* t = find_table(impl_->root, table);
   if (t == nullptr) return;
   for (const auto& [key, node] : *t) {
     if (node.is_table()) continue;
     const std::string name(key.str());
+    if (std::find(elsewhere.begin(), elsewhere.end(), name) != elsewhere.end()) continue;
     const std::string at = where(table, name);
     if (!params.has(name)) {
       std::string known;

@@ -1,5 +1,7 @@
 #include "peglab/experiments/learning.hpp"
 
+#include <fmt/format.h>
+
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -41,15 +43,64 @@ std::vector<std::string> names_of(const auto& registry) {
   return names;
 }
 
+// The DMP's bases given as arrays: `centres` and `widths` (one number per basis
+// function, the same count) in [policy] or [policy.<learner>], the later table winning.
+// They replace the ParamSet's centre/width or basis_count spread.
+const std::vector<std::string> kBasisArrays = {"centres", "widths"};
+
+void apply_basis_arrays(DmpConfig& c, const ExperimentFile& file,
+                        const std::vector<std::string>& tables) {
+  std::optional<std::vector<double>> centres, widths;
+  std::string centres_table, widths_table;
+  for (const std::string& table : tables) {
+    if (auto v = file.reals(table, "centres")) centres = v, centres_table = table;
+    if (auto v = file.reals(table, "widths")) widths = v, widths_table = table;
+  }
+  if (!centres && !widths) return;
+  if (!centres || !widths) {
+    throw InputError(
+        (centres ? file.where(centres_table, "centres") : file.where(widths_table, "widths")) +
+        "'centres' and 'widths' go together: give both, one number per basis");
+  }
+  if (widths->size() != centres->size()) {
+    throw InputError(file.where(widths_table, "widths") +
+                     fmt::format("'widths' has {} numbers and 'centres' {}; one of each per basis",
+                                 widths->size(), centres->size()));
+  }
+  for (const std::string& table : tables) {
+    const std::optional<std::int64_t> count = file.integer(table, "basis_count");
+    if (count && *count != static_cast<std::int64_t>(centres->size())) {
+      throw InputError(
+          file.where(table, "basis_count") +
+          fmt::format("'basis_count' = {} but 'centres' has {} numbers", *count, centres->size()));
+    }
+  }
+  for (double x : *centres) {
+    if (!(x >= 0.0 && x <= 1.0)) {
+      throw InputError(file.where(centres_table, "centres") + "every centre is a phase, in [0, 1]");
+    }
+  }
+  for (double h : *widths) {
+    if (!(h > 0.0 && std::isfinite(h))) {
+      throw InputError(file.where(widths_table, "widths") + "every width must be finite and > 0");
+    }
+  }
+  c.centres = *centres;
+  c.widths = *widths;
+  for (auto& w : c.weights) w.assign(centres->size(), w.empty() ? 0.0 : w.front());
+}
+
 // The policy for the problem's learner: [policy], then [policy.<learner>] over it (so
 // one file can give PI^2 and REINFORCE each the exploration noise that suits it), with
 // the exploration that learner needs, and the initial theta and groups from it.
 void resolve_policy(LearningProblem& p, const ExperimentFile& file) {
   ParamSet params = p.policy_params;
   const std::string learner_table = "policy." + p.learner_name;
-  file.apply(learner_table, params);
-  if (p.policy_name == "dmp") {
+  const bool dmp = p.policy_name == "dmp";
+  file.apply(learner_table, params, dmp ? kBasisArrays : std::vector<std::string>{});
+  if (dmp) {
     p.dmp = dmp_config_from(params);
+    apply_basis_arrays(p.dmp, file, {"policy", learner_table});
     p.dmp.exploration = exploration_for(p.learner_name);
     // noise only where theta is learned: the other DOFs run their deterministic DMP
     p.dmp.explored = {false, false, false};
@@ -143,7 +194,9 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
                      "' for learning; known: dmp, linear_gaussian");
   }
   p.policy_params = catalog.policies.at(p.policy_name).default_params();
-  file.apply("policy", p.policy_params);
+  const std::vector<std::string> arrays =
+      p.policy_name == "dmp" ? kBasisArrays : std::vector<std::string>{};
+  file.apply("policy", p.policy_params, arrays);
   // every [policy.<learner>] is checked now, not only the one this run uses, so a suite
   // fails before its first run
   file.require_subtables_in("policy", names_of(builtin_learners()));
@@ -151,7 +204,11 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   for (const std::string& learner : file.subtables("policy")) {
     policy_tables.push_back("policy." + learner);
     ParamSet check = p.policy_params;
-    file.apply(policy_tables.back(), check);
+    file.apply(policy_tables.back(), check, arrays);
+    if (p.policy_name == "dmp") {
+      DmpConfig scratch = dmp_config_from(check);
+      apply_basis_arrays(scratch, file, {"policy", policy_tables.back()});
+    }
   }
   for (const std::string& table : policy_tables) {
     if (file.has_key(table, "exploration")) {

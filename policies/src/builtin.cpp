@@ -14,6 +14,9 @@ DmpConfig dmp_config_from(const ParamSet& p) {
   c.final_phase = p.real("final_phase");
   c.weights = {std::vector<double>{p.real("theta_x")}, std::vector<double>{p.real("theta_y")},
                std::vector<double>{p.real("theta_theta")}};
+  // p > 1: spread in time; every basis starts at theta_d, so (the normalised activations
+  // summing to 1) the initial forcing is the one-basis forcing of weight theta_d
+  if (p.integer("basis_count") > 1) spread_bases(c, static_cast<int>(p.integer("basis_count")));
   c.exploration = static_cast<Exploration>(p.integer("exploration"));
   c.variance = p.real("variance");
   return c;
@@ -35,12 +38,16 @@ void register_builtin_policies(Registry<PolicyEntry>& registry) {
 
   PolicyEntry dmp;
   dmp.name = "dmp";
-  dmp.description = "DMP with one RBF basis per DOF (seed eq. 4-7); theta_* are forcing weights";
+  dmp.description =
+      "DMP with p RBF bases per DOF (seed eq. 4-7; the seed's p = 1); theta_* are forcing weights";
   dmp.params = {
       real_param("stiffness", 1.0, 0.0, 1e6, "K, spring gain [N/m, N m/rad]"),
       real_param("damping", 0.5, 0.0, 1e6, "D, damping gain [N s/m, N m s/rad]"),
-      real_param("centre", 0.95, 0.0, 1.0, "c_0, phase at which the basis peaks"),
-      real_param("width", 2.0, 1e-6, 1e6, "h_0, basis width"),
+      integer_param("basis_count", 1, 1, 100,
+                    "p basis functions per DOF; p > 1 spreads them evenly in time "
+                    "(spread_bases), and an experiment file may give centres/widths arrays"),
+      real_param("centre", 0.95, 0.0, 1.0, "c_0, phase at which the basis peaks (p = 1)"),
+      real_param("width", 2.0, 1e-6, 1e6, "h_0, basis width (p = 1)"),
       real_param("final_phase", 0.01, 1e-9, 0.999, "canonical phase z at the horizon"),
       real_param("theta_x", 0.0, -1e6, 1e6, "forcing weight on x [N/m]"),
       real_param("theta_y", 0.0, -1e6, 1e6, "forcing weight on y [N/m]"),

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/policies/builtin.hpp"
 #include "peglab/policies/dmp.hpp"
 
 namespace peglab {
@@ -147,6 +148,51 @@ TEST_CASE("dmp_rejects_inconsistent_configs") {
   DmpConfig d;
   d.final_phase = 1.5;
   CHECK_THROWS_AS(DmpPolicy{d}, InputError);
+}
+
+TEST_CASE("dmp_spread_bases_span_the_episode_and_cross_at_half_height") {
+  DmpConfig c;
+  c.weights = {std::vector<double>{0.0}, std::vector<double>{0.7}, std::vector<double>{-0.2}};
+  spread_bases(c, 4);
+  REQUIRE(c.centres.size() == 4u);
+  REQUIRE(c.widths.size() == 4u);
+  CHECK(c.centres.front() == 1.0);
+  CHECK(c.centres.back() == doctest::Approx(c.final_phase));
+  // c_j is the phase at t_j = j T / 3: the ratio of neighbours is constant
+  CHECK(c.centres[1] / c.centres[0] == doctest::Approx(c.centres[2] / c.centres[1]));
+  for (std::size_t j = 0; j + 1 < 4; ++j) {
+    CAPTURE(j);
+    const double mid = 0.5 * (c.centres[j] + c.centres[j + 1]);
+    const double d = mid - c.centres[j];
+    CHECK(std::exp(-c.widths[j] * d * d) == doctest::Approx(0.5));  // half height
+  }
+  // every basis starts at the DOF's weight
+  CHECK(c.weights[1] == std::vector<double>(4, 0.7));
+  CHECK(c.weights[2] == std::vector<double>(4, -0.2));
+  CHECK_THROWS_AS(spread_bases(c, 1), InputError);
+}
+
+TEST_CASE("dmp_with_spread_bases_and_equal_weights_forces_as_one_basis") {
+  // the normalised activations sum to 1, so b^T theta = z |s0 - g| theta_d for any p
+  Registry<PolicyEntry> policies{"policy"};
+  register_builtin_policies(policies);
+  ParamSet one = policies.at("dmp").default_params();
+  one.set("theta_y", 1.5);
+  ParamSet three = one;
+  three.set("basis_count", 3);
+  DmpPolicy a{dmp_config_from(one)};
+  DmpPolicy b{dmp_config_from(three)};
+  REQUIRE(b.basis_count() == 3);
+  const EpisodeSpec e = episode();
+  a.begin_episode(e);
+  b.begin_episode(e);
+  RandomStream rng(StreamKey{});
+  for (const int t : {0, 50, 150, 299}) {
+    CAPTURE(t);
+    const Action x = a.act(t, e.initial_state, rng, nullptr);
+    const Action y = b.act(t, e.initial_state, rng, nullptr);
+    CHECK(y[1] == doctest::Approx(x[1]).epsilon(1e-12));
+  }
 }
 
 }  // namespace peglab

@@ -81,6 +81,42 @@ TEST_CASE("learning_problem_linear_policy_per_learner_variance_and_fd_without_no
   CHECK(with_learner(reinforce, file, "fd").linear.variance == Eigen::Vector3d::Zero());
 }
 
+TEST_CASE("learning_problem_dmp_bases_from_basis_count_or_arrays") {
+  const Catalog catalog = builtin_catalog();
+  const std::string backend = a_built_backend(catalog);
+  REQUIRE_FALSE(backend.empty());
+  auto load = [&](const std::string& extra) {
+    return load_learning_problem(catalog, ExperimentFile::parse(dmp_file(backend, extra), "b.toml"),
+                                 learner("pi2"));
+  };
+  // basis_count spreads p bases: p parameters per learned DOF, one PI^2 group each
+  const LearningProblem spread = load("basis_count = 3\n");
+  CHECK(spread.dmp.centres.size() == 3u);
+  CHECK(spread.initial.size() == 6);
+  CHECK(spread.groups == std::vector<int>{3, 3});
+  CHECK(spread.initial[0] == 0.5);  // every basis of y starts at [policy] theta_y
+  CHECK(spread.initial[2] == 0.5);
+  // arrays replace them; a learner's table wins over [policy]
+  const LearningProblem arrays =
+      load("centres = [0.9, 0.5]\nwidths = [3, 4]\n[policy.pi2]\ncentres = [0.8, 0.4]\n");
+  CHECK(arrays.dmp.centres == std::vector<double>{0.8, 0.4});
+  CHECK(arrays.dmp.widths == std::vector<double>{3.0, 4.0});
+  CHECK(arrays.initial.size() == 4);
+
+  auto error = [&](const std::string& extra) { return error_of([&] { (void)load(extra); }); };
+  std::string msg = error("centres = [0.9, 0.5]\n");
+  CHECK(msg.rfind("b.toml:7: ", 0) == 0);
+  CHECK(msg.find("go together") != std::string::npos);
+  msg = error("centres = [0.9, 0.5]\nwidths = [1]\n");
+  CHECK(msg.rfind("b.toml:8: ", 0) == 0);
+  msg = error("basis_count = 3\ncentres = [0.9, 0.5]\nwidths = [1, 1]\n");
+  CHECK(msg.rfind("b.toml:7: ", 0) == 0);
+  CHECK(msg.find("basis_count") != std::string::npos);
+  CHECK(error("centres = [1.5]\nwidths = [1]\n").rfind("b.toml:7: ", 0) == 0);
+  CHECK(error("centres = [0.5]\nwidths = [0]\n").rfind("b.toml:8: ", 0) == 0);
+  CHECK(error("centres = \"many\"\nwidths = [1]\n").rfind("b.toml:7: ", 0) == 0);
+}
+
 TEST_CASE("learning_problem_stop_rule_is_a_named_key") {
   const Catalog catalog = builtin_catalog();
   const std::string backend = a_built_backend(catalog);

@@ -61,8 +61,10 @@ class ExperimentFile {
 
   /// Sets every scalar key of table onto params (numbers and booleans); a key params
   /// does not know, a wrong type or a value out of range is an InputError naming the
-  /// file, line and key. Sub-tables are left alone.
-  void apply(const std::string& table, ParamSet& params) const;
+  /// file, line and key. Sub-tables, and the keys in `elsewhere` (read by the caller,
+  /// e.g. arrays), are left alone.
+  void apply(const std::string& table, ParamSet& params,
+             const std::vector<std::string>& elsewhere = {}) const;
 
   /// "<file>:<line>: " for a key of a table (or the table itself when key is empty).
   std::string where(const std::string& table, const std::string& key) const;

@@ -41,6 +41,13 @@ struct DmpConfig {
   std::array<bool, kDofCount> explored{true, true, true};
 };
 
+/// p >= 2 basis functions spread evenly in time over the episode: c_j = z_T^(j / (p - 1)),
+/// the phase at t_j = j T / (p - 1), from 1 down to final_phase; h_j = 4 ln 2 / d_j^2 with
+/// d_j the distance to the next centre (the previous one for the last), so that
+/// neighbouring basis functions cross at half height. Sets config.centres and widths and
+/// resizes each DOF's weights to p copies of its first weight.
+void spread_bases(DmpConfig& config, int p);
+
 class DmpPolicy final : public Policy {
  public:
   explicit DmpPolicy(DmpConfig config);  // throws InputError on inconsistent sizes
