@@ -62,6 +62,19 @@ TEST_CASE("real_task_pi2_learns_the_seed_dmp_problem") {
   CHECK(final_cost(run) < 0.5 * initial_cost(run));
 }
 
+TEST_CASE("real_task_pi2_learns_with_three_bases_per_dof") {
+  // experiments/dmp_three_bases.toml: p = 3 per learned DOF, 6 parameters, PI2 with its
+  // own [policy.pi2] variance 0.01. Measured, seeds 1-10: 10/10 in 160-365 rollouts,
+  // median 223; seed 1: 48 iterations, 240 rollouts.
+  const LearningProblem problem = problem_from("dmp_three_bases.toml", "pi2", 1);
+  REQUIRE(problem.initial.size() == 6);
+  CHECK(problem.dmp.variance == 0.01);
+  const LearningResult run = run_learning(problem, {});
+  CHECK(run.learned);
+  CHECK(run.rollouts <= 300);
+  CHECK(final_cost(run) < 0.5 * initial_cost(run));
+}
+
 TEST_CASE("real_task_reinforce_learns_the_seed_dmp_problem") {
   // Measured with seed_dmp.toml's settings (max_step 0.02; the file's comment says why):
   // seeds 1-60 learned on 60/60, median 245 rollouts; seeds 1-10 in 150-470, median 268.
