@@ -535,6 +535,7 @@ bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std
             } else {
               fmt::print("[{}/{}] {} ({} elapsed)\n", done, total, units[i].key,
                          clock_text(elapsed));
+              std::fflush(stdout);  // a log file shows each finished run as it finishes
             }
           }
         });
