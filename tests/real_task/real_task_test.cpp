@@ -54,7 +54,7 @@ double final_cost(const LearningResult& r) { return r.records.back().noise_free_
 
 TEST_CASE("real_task_pi2_learns_the_seed_dmp_problem") {
   // Measured, seeds 1-10: learned on 10/10 in 730-1240 rollouts, median 928, quartiles
-  // 830-975. Seed 1: 171 iterations, 855 rollouts, cost 142390 -> 45768.
+  // 836-973. Seed 1: 171 iterations, 855 rollouts, cost 142390 -> 45768.
   const LearningResult run = run_learning(problem_from("seed_dmp.toml", "pi2", 1), {});
   CHECK(initial_cost(run) > 1e5);
   CHECK(run.learned);
