@@ -28,12 +28,19 @@ Dof dof_from_name(const ExperimentFile& file, const std::string& name) {
                    "' in 'learned_dofs'; known: x, y, theta");
 }
 
-// Which exploration each learner needs from the DMP (seed section 4.1): PI^2 explores
-// in parameter space (eq. 8), REINFORCE in action space (eq. 13); FD perturbs theta
-// itself and runs the policy without noise.
-Exploration exploration_for(const std::string& learner) {
-  if (learner == "pi2") return Exploration::parameter;
-  if (learner == "reinforce") return Exploration::action;
+// The DMP exploration that gives a learner the samples it needs (seed section 4.1): PI^2
+// explores in parameter space (eq. 8), REINFORCE in action space (eq. 13; the seed found
+// parameter-space noise too much for it); FD perturbs theta itself and runs the policy
+// without noise.
+Exploration exploration_for(SampleNeeds needs) {
+  switch (needs) {
+    case SampleNeeds::parameter_noise:
+      return Exploration::parameter;
+    case SampleNeeds::score:
+      return Exploration::action;
+    case SampleNeeds::cost:
+      break;
+  }
   return Exploration::none;
 }
 
@@ -101,7 +108,7 @@ void resolve_policy(LearningProblem& p, const ExperimentFile& file) {
   if (dmp) {
     p.dmp = dmp_config_from(params);
     apply_basis_arrays(p.dmp, file, {"policy", learner_table});
-    p.dmp.exploration = exploration_for(p.learner_name);
+    p.dmp.exploration = exploration_for(p.learner.needs);
     // noise only where theta is learned: the other DOFs run their deterministic DMP
     p.dmp.explored = {false, false, false};
     for (const Dof d : p.dofs) p.dmp.explored[static_cast<std::size_t>(d)] = true;
@@ -109,11 +116,17 @@ void resolve_policy(LearningProblem& p, const ExperimentFile& file) {
     p.initial = dmp_parameters(prototype, p.dofs);
     p.groups = dmp_parameter_groups(prototype, p.dofs);
   } else {
+    if (p.learner.needs == SampleNeeds::parameter_noise) {
+      throw InputError(file.where("experiment", "policy") +
+                       fmt::format("learner '{}' needs parameter-space exploration records, "
+                                   "which only the dmp policy makes; use policy = \"dmp\"",
+                                   p.learner_name));
+    }
     p.linear.stiffness = params.real("stiffness");
     p.linear.damping = params.real("damping");
-    // FD perturbs theta itself and runs the policy without noise
-    p.linear.variance =
-        Eigen::Vector3d::Constant(p.learner_name == "fd" ? 0.0 : params.real("variance"));
+    // a learner that needs only costs runs the policy without noise
+    p.linear.variance = Eigen::Vector3d::Constant(
+        p.learner.needs == SampleNeeds::cost ? 0.0 : params.real("variance"));
     p.initial = LinearGaussianPolicy(p.linear).parameters();
     p.groups.clear();
   }

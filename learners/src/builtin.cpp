@@ -11,6 +11,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
   fd.name = "fd";
   fd.description =
       "Finite Differences (seed eq. 22-24): least-squares gradient from +-delta perturbations";
+  fd.needs = SampleNeeds::cost;
   fd.params = {
       real_param("learning_rate", 1e-8, 0.0, 1e6, "eta in theta <- theta - eta g (Table 1)"),
       real_param("delta", 1.0, 1e-12, 1e6, "perturbation size (Table 1)"),
@@ -42,6 +43,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
   reinforce.name = "reinforce";
   reinforce.description =
       "REINFORCE (seed eq. 25-32): likelihood-ratio gradient with a variance-reducing baseline";
+  reinforce.needs = SampleNeeds::score;
   reinforce.params = {
       real_param("learning_rate", 1e-8, 0.0, 1e6, "eta in theta <- theta - eta g (Table 1)"),
       integer_param("batch_size", 5, 1, 1000000, "K rollouts per update (Table 1, Fig. 5)"),
@@ -64,6 +66,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
   pi2.name = "pi2";
   pi2.description =
       "PI^2 (Theodorou et al. 2010): path-integral probability-weighted averaging, per DOF";
+  pi2.needs = SampleNeeds::parameter_noise;
   pi2.params = {
       integer_param("batch_size", 5, 1, 1000000, "K rollouts per update (Table 1, Fig. 5)"),
       real_param("h", 10.0, 0.0, 1e6, "eq. 54's sharpness of the path-cost weights (Table 1)"),

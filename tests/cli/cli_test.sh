@@ -95,6 +95,9 @@ expect_text "$out/stderr" "range.toml:2: " "learn names the line of a bad value"
 expect_status 2 "learn unknown learner" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner nosuch
 expect_text "$out/stderr" "known learners: fd, pi2, reinforce" "unknown learner lists the known ones"
 
+expect_status 2 "learn pi2 on the linear policy" "$peglab" learn "$here/experiments/seed_linear.toml" --learner pi2
+expect_text "$out/stderr" "seed_linear.toml:12: learner 'pi2' needs parameter-space" "PI2 needs the DMP, said before any run"
+
 # --set: a key as if the file said it; a bad one names the override
 expect_status 0 "learn --set" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner fd \
   --set experiment.max_iterations=2 --set learner.fd.max_step=0 --out "$out/learn_set"

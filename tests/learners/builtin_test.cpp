@@ -12,6 +12,10 @@ TEST_CASE("builtin_learners_are_registered_and_made_from_their_params") {
   Registry<LearnerEntry> registry{"learner"};
   register_builtin_learners(registry);
   CHECK(registry.known_names() == "fd, pi2, reinforce");
+  // what each needs of its rollouts (the caller sets the policy's exploration from it)
+  CHECK(registry.at("fd").needs == SampleNeeds::cost);
+  CHECK(registry.at("reinforce").needs == SampleNeeds::score);
+  CHECK(registry.at("pi2").needs == SampleNeeds::parameter_noise);
   LearnerSetup setup;
   setup.initial = Eigen::Vector2d(1.5, 0.0);
   setup.groups = {1, 1};

@@ -79,6 +79,11 @@ TEST_CASE("learning_problem_linear_policy_per_learner_variance_and_fd_without_no
   CHECK(reinforce.linear.variance == Eigen::Vector3d::Constant(2.5));
   // FD runs the policy without noise whatever the file says
   CHECK(with_learner(reinforce, file, "fd").linear.variance == Eigen::Vector3d::Zero());
+  // PI^2 needs parameter-space records, which the linear policy cannot give: refused at
+  // load, naming the policy's line, rather than failing in the first update
+  const std::string msg = error_of([&] { (void)with_learner(reinforce, file, "pi2"); });
+  CHECK(msg.rfind("linear.toml:2: ", 0) == 0);
+  CHECK(msg.find("parameter-space") != std::string::npos);
 }
 
 TEST_CASE("learning_problem_dmp_bases_from_basis_count_or_arrays") {

@@ -97,9 +97,19 @@ inline StreamKey learner_stream_key(std::uint64_t seed, std::uint64_t run) {
   return StreamKey{seed, run, 0, ~std::uint64_t{0}};
 }
 
+/// What a learner needs its rollouts to carry. Declared by its LearnerEntry, so the caller
+/// sets the policy's exploration up (or refuses a policy that cannot provide it) without
+/// knowing learners by name.
+enum class SampleNeeds {
+  cost,             ///< C(tau) of noise-free rollouts (FD perturbs theta itself)
+  score,            ///< C(tau) and the score of a stochastic policy (REINFORCE)
+  parameter_noise,  ///< per-step costs and parameter-space exploration records (PI^2)
+};
+
 struct LearnerEntry {
   std::string name;
   std::string description;  ///< one line
+  SampleNeeds needs = SampleNeeds::cost;
   std::vector<ParamSpec> params;
   std::function<std::unique_ptr<Learner>(const ParamSet&, const LearnerSetup&)> make;
 
