@@ -379,12 +379,13 @@ Unit arrow_unit(const Catalog& catalog, const LandscapeSpec& l, const std::strin
               rollouts.run(thetas[k], StreamKey{seed, name_index(learner), index, k}, false));
         }
         const UpdateInfo info = estimator->tell(batch);
-        // the step the learner takes: -gradient for the gradient methods, the update for PI^2
+        // the arrow: -gradient for a learner that estimates one (FD, REINFORCE; the seed's
+        // figures draw its direction, not the eta-scaled step), else its update (PI^2)
         Eigen::Vector2d step = Eigen::Vector2d::Zero();
-        if (learner == "pi2") {
-          if (info.updated) step = info.update;
-        } else if (info.gradient.size() == 2 && info.gradient.allFinite()) {
-          step = -info.gradient;
+        if (info.gradient.size() > 0) {
+          if (info.gradient.size() == 2 && info.gradient.allFinite()) step = -info.gradient;
+        } else if (info.updated) {
+          step = info.update;
         }
         rows.rows.push_back({backend, learner, ty, tt, step[0], step[1]});
         ++index;
