@@ -6,7 +6,7 @@
 Reads whichever of these exist in --csv (see experiments/plots/README.md for the schemas):
     filmstrip.csv + geometry.csv  -> fig1_filmstrip.png
     landscape.csv + arrows.csv    -> fig2_fd.png, fig3_reinforce.png, fig4_pi2.png
-    learning_iterations.csv       -> fig5_dmp.png, fig5_linear.png
+    learning_iterations.csv       -> fig5_<group>.png for each learning group
     transfer.csv                  -> transfer.png
 A figure whose CSV is missing or empty is skipped with one line saying so. Every PNG
 written is printed as its path. Exit status: 0 on success, 1 if a CSV is malformed (the
@@ -17,6 +17,7 @@ Needs only matplotlib (Agg backend) and numpy, as packaged by Debian (python3-ma
 
 import argparse
 import csv
+import glob
 import math
 import os
 import sys
@@ -525,17 +526,19 @@ def draw_arrows(ax, rows, sx, sy, cell_in):
 
 
 def learning_runs(rows):
-    """Group iteration rows by (backend, learner, seed) into sorted (rollouts, cost) arrays
-    and whether the run learned (its last iteration succeeded)."""
+    """Group one learning group's iteration rows by (backend, learner, seed) into sorted
+    (rollouts, cost) arrays, whether the run learned (some noise-free rollout succeeded)
+    and the rollouts at its first success (None if it never learned)."""
     runs = {}
     for r in rows:
         runs.setdefault((r["backend"], r["learner"], r["seed"]), []).append(r)
     out = {}
     for key, its in runs.items():
         its.sort(key=lambda r: r["iteration"])
+        first = next((r["rollouts"] for r in its if r["success"]), None)
         out[key] = (np.array([r["rollouts"] for r in its]),
                     np.array([r["noise_free_cost"] for r in its]),
-                    bool(its[-1]["success"]))
+                    first is not None, first)
     return out
 
 
@@ -543,9 +546,9 @@ def curve_quantiles(runs):
     """Median and quartiles over seeds of the cost against rollouts (step functions: the
     cost holds until the next iteration). A run that learned is carried forward at its final
     cost; a run that stopped unlearned counts only up to its last rollout."""
-    grid = np.unique(np.concatenate([r for r, _, _ in runs]))
+    grid = np.unique(np.concatenate([r[0] for r in runs]))
     table = np.full((len(runs), len(grid)), np.nan)
-    for k, (rollouts, cost, learned) in enumerate(runs):
+    for k, (rollouts, cost, learned, _) in enumerate(runs):
         idx = np.searchsorted(rollouts, grid, side="right") - 1  # last iteration <= grid
         valid = idx >= 0
         if not learned:
@@ -572,18 +575,31 @@ def log_ticks(ax):
     ax.yaxis.set_major_formatter(FuncFormatter(label))
 
 
-def fig_learning(csv_dir, figures_dir, policy, name, fig_label):
-    """Fig. 5: per engine, noise-free cost against rollouts of each learner for one policy:
-    median over seeds and interquartile band; a dotted line at the median rollouts to
-    success of a learner when at least half of its seeds learned."""
+def learning_groups(csv_dir):
+    """The suite's learning groups (name, policy), in the order of learning_iterations.csv;
+    [] when it is missing or empty."""
+    rows = read_csv(os.path.join(csv_dir, "learning_iterations.csv"), text=("group", "policy"))
+    groups = []
+    for r in rows or []:
+        if (r["group"], r["policy"]) not in groups:
+            groups.append((r["group"], r["policy"]))
+    return groups
+
+
+def fig_learning(csv_dir, figures_dir, group, name):
+    """Fig. 5: per engine, noise-free cost against rollouts of each learner of one learning
+    group: median over seeds and interquartile band; a dotted line at the median rollouts
+    to first success of a learner when at least half of its seeds learned."""
     rows = read_csv(os.path.join(csv_dir, "learning_iterations.csv"),
                     numeric=("seed", "iteration", "rollouts", "noise_free_cost"),
-                    boolean=("success",), text=("backend", "policy", "learner"))
+                    boolean=("success",), text=("group", "backend", "policy", "learner"))
     if rows is None:
         raise Skip("learning_iterations.csv missing or empty")
-    rows = [r for r in rows if r["policy"] == policy]
+    rows = [r for r in rows if r["group"] == group]
     if not rows:
-        raise Skip(f"no {policy} rows in learning_iterations.csv")
+        raise Skip(f"no rows of group {group} in learning_iterations.csv")
+    policy = rows[0]["policy"]
+    fig_label = {"dmp": " left", "linear_gaussian": " right"}.get(policy, "")
     runs = learning_runs(rows)
     engines = engines_of(rows)
     learners = ordered([r["learner"] for r in rows], LEARNER_ORDER)
@@ -594,7 +610,7 @@ def fig_learning(csv_dir, figures_dir, policy, name, fig_label):
             mine = [v for (be, le, _), v in sorted(runs.items()) if be == e and le == lr]
             if not mine:
                 continue
-            learned_at = [r[-1] for r, _, ok in mine if ok]  # rollouts when it succeeded
+            learned_at = [first for _, _, ok, first in mine if ok]  # at the first success
             median = float(np.median(learned_at)) if 2 * len(learned_at) >= len(mine) else None
             curves[(e, lr)] = (*curve_quantiles(mine), len(mine), len(learned_at), median)
 
@@ -628,7 +644,8 @@ def fig_learning(csv_dir, figures_dir, policy, name, fig_label):
         ax.set_xlim(left=0)
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
     axes[0].set_ylabel("noise-free cost" + (" (log scale)" if log_y else ""))
-    title = (f"Fig. 5 {fig_label}: learning with the {policy_name} policy. Line: median over "
+    title = (f"Fig. 5{fig_label}: learning with the {policy_name} policy (group {group}). "
+             "Line: median over "
              "seeds; band: interquartile range; runs that learned the task are carried forward "
              "at their final cost; dotted line: median rollouts to success of the runs that "
              "learned (drawn if at least half the seeds learned)")
@@ -643,16 +660,20 @@ def fig_learning(csv_dir, figures_dir, policy, name, fig_label):
 
 
 def fig_transfer(csv_dir, figures_dir):
-    """Transfer: for each (policy, learner), the success rate of the policies learned on a
-    source engine (rows) when evaluated noise-free on a target engine (columns)."""
+    """Transfer: for each (learning group, learner), the success rate of the policies
+    learned on a source engine (rows) when evaluated noise-free on a target engine
+    (columns)."""
     rows = read_csv(os.path.join(csv_dir, "transfer.csv"), boolean=("success",),
-                    text=("source_backend", "target_backend", "policy", "learner"))
+                    text=("group", "source_backend", "target_backend", "policy", "learner"))
     if rows is None:
         raise Skip("transfer.csv missing or empty")
-    policies = ordered([r["policy"] for r in rows], list(POLICY_LABEL))
+    groups = []
+    for r in rows:
+        if r["group"] not in groups:
+            groups.append(r["group"])
     learners = ordered([r["learner"] for r in rows], LEARNER_ORDER)
-    combos = [(p, lr) for p in policies for lr in learners
-              if any(r["policy"] == p and r["learner"] == lr for r in rows)]
+    combos = [(g, lr) for g in groups for lr in learners
+              if any(r["group"] == g and r["learner"] == lr for r in rows)]
     sources = ordered([r["source_backend"] for r in rows], ENGINE_ORDER)
     targets = ordered([r["target_backend"] for r in rows], ENGINE_ORDER)
     ncols = min(len(combos), 3)  # panels per row: DMP's three learners fit in one
@@ -665,8 +686,8 @@ def fig_transfer(csv_dir, figures_dir):
     for ax in panels[len(combos):]:
         ax.set_visible(False)
     norm, cmap = Normalize(0.0, 1.0), plt.get_cmap("viridis")
-    for k, ((policy, learner), ax) in enumerate(zip(combos, panels)):
-        mine = [r for r in rows if r["policy"] == policy and r["learner"] == learner]
+    for k, ((group, learner), ax) in enumerate(zip(combos, panels)):
+        mine = [r for r in rows if r["group"] == group and r["learner"] == learner]
         rate = np.full((len(sources), len(targets)), np.nan)
         for i, s in enumerate(sources):
             for j, t in enumerate(targets):
@@ -682,7 +703,7 @@ def fig_transfer(csv_dir, figures_dir):
         ax.set_xlabel("evaluated on")
         if k % ncols == 0:  # only at the left: a y label would run into the panel before
             ax.set_ylabel("learned on")
-        ax.set_title(f"{POLICY_LABEL.get(policy, policy)}, {LEARNER_LABEL.get(learner, learner)}")
+        ax.set_title(f"{group}: {LEARNER_LABEL.get(learner, learner)}")
     fig.colorbar(image, ax=panels[:len(combos)], shrink=0.8).set_label(
         "success rate (noise-free)")
     fig.suptitle("Transfer: policies learned on one engine, evaluated without noise on "
@@ -698,10 +719,15 @@ FIGURES = [
     ("fig2_fd.png", fig_value_arrows, ("fd", 2, "FD gradient")),
     ("fig3_reinforce.png", fig_value_arrows, ("reinforce", 3, "REINFORCE gradient")),
     ("fig4_pi2.png", fig_value_arrows, ("pi2", 4, "PI² update")),
-    ("fig5_dmp.png", fig_learning, ("dmp", "fig5_dmp.png", "left")),
-    ("fig5_linear.png", fig_learning, ("linear_gaussian", "fig5_linear.png", "right")),
+    # then one fig5_<group>.png per learning group (learning_figures below)
     ("transfer.png", fig_transfer, ()),
 ]
+
+
+def learning_figures(csv_dir):
+    """Fig. 5 for each learning group of the suite: fig5_<group>.png."""
+    return [(f"fig5_{group}.png", fig_learning, (group, f"fig5_{group}.png"))
+            for group, _ in learning_groups(csv_dir)]
 
 
 def remove_stale(figures_dir, name):
@@ -732,7 +758,16 @@ def main(argv=None):
         return 1
 
     failed = 0
-    for name, function, extra in FIGURES:
+    try:
+        figures = FIGURES[:4] + learning_figures(args.csv) + FIGURES[4:]
+    except CsvError as e:
+        print(f"plot_suite: fig5: {e}", file=sys.stderr)
+        figures, failed = FIGURES, 1
+    drawn = {name for name, _, _ in figures}
+    for old in glob.glob(os.path.join(args.figures, "fig5_*.png")):
+        if os.path.basename(old) not in drawn:  # a group no longer in the suite
+            os.remove(old)
+    for name, function, extra in figures:
         try:
             print(function(args.csv, args.figures, *extra))
         except Skip as why:

@@ -61,12 +61,13 @@ std::string qualified(const std::string& table, const std::string& key) {
 
 }  // namespace
 
-void ExperimentFile::set(const std::string& assignment) {
+void ExperimentFile::set(const std::string& assignment, const std::string& origin) {
+  const std::string label = origin.empty() ? "--set " + assignment : origin;
   const std::size_t eq = assignment.find('=');
   const std::string dotted = assignment.substr(0, eq);
   if (eq == std::string::npos || dotted.empty() || dotted.front() == '.' || dotted.back() == '.' ||
       dotted.find("..") != std::string::npos) {
-    throw InputError("--set " + assignment + ": expected table.key=value");
+    throw InputError(label + ": expected table.key=value");
   }
   const std::string text = assignment.substr(eq + 1);
   // the value as TOML, else as a plain string
@@ -84,22 +85,22 @@ void ExperimentFile::set(const std::string& assignment) {
     const std::string so_far = dotted.substr(0, dot);
     if (!t->contains(part)) {
       t->insert_or_assign(part, toml::table{});
-      overrides_.emplace_back(so_far, assignment);
+      overrides_.emplace_back(so_far, label);
     }
     t = t->get_as<toml::table>(part);
     if (t == nullptr) {
-      throw InputError(fmt::format("--set {}: '{}' is a value, not a table", assignment, so_far));
+      throw InputError(fmt::format("{}: '{}' is a value, not a table", label, so_far));
     }
     start = dot + 1;
   }
   t->insert_or_assign(dotted.substr(start), *parsed.get("value"));
-  overrides_.emplace_back(dotted, assignment);
+  overrides_.emplace_back(dotted, label);
 }
 
 std::string ExperimentFile::where(const std::string& table, const std::string& key) const {
   const std::string name = key.empty() ? table : qualified(table, key);
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
-    if (it->first == name) return "--set " + it->second + ": ";
+    if (it->first == name) return it->second + ": ";
   }
   const toml::table* t = find_table(impl_->root, table);
   std::uint32_t line = 0;

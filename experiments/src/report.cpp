@@ -220,14 +220,19 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     line("Figures were not made: " + in.figures_note);
     line();
   }
-  const std::vector<std::pair<std::string, std::string>> figures = {
+  std::vector<std::pair<std::string, std::string>> figures = {
       {"fig1_filmstrip.png", "Fig. 1: a learned, successful insertion on each engine"},
       {"fig2_fd.png", "Fig. 2: value function and FD gradient steps"},
       {"fig3_reinforce.png", "Fig. 3: value function and REINFORCE gradient steps"},
-      {"fig4_pi2.png", "Fig. 4: value function and PI² updates"},
-      {"fig5_dmp.png", "Fig. 5 left: learning curves with the DMP"},
-      {"fig5_linear.png", "Fig. 5 right: learning curves with the linear policy"},
-      {"transfer.png", "transfer: success of a policy learned on one engine on another"}};
+      {"fig4_pi2.png", "Fig. 4: value function and PI² updates"}};
+  for (const ReportGroup& g : in.groups) {  // one Fig. 5 per learning group
+    const char* side = g.policy == "dmp" ? " left" : g.policy == "linear_gaussian" ? " right" : "";
+    figures.emplace_back(
+        "fig5_" + g.name + ".png",
+        fmt::format("Fig. 5{}: learning curves of group {} ({} policy)", side, g.name, g.policy));
+  }
+  figures.emplace_back("transfer.png",
+                       "transfer: success of a policy learned on one engine on another");
   for (const auto& [file, caption] : figures) {
     if (fs::exists(fs::path(in.figures_dir) / file)) {
       line(fmt::format("![{}](figures/{})", caption, file));
@@ -446,9 +451,22 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
   r += in.suite_text;
   if (!in.suite_text.empty() && in.suite_text.back() != '\n') line();
   line("```");
+  std::vector<std::string> shown;  // each experiment file once, however many groups use it
   for (const ReportGroup& g : in.groups) {
+    if (std::find(shown.begin(), shown.end(), g.experiment_path) != shown.end()) continue;
+    shown.push_back(g.experiment_path);
+    std::string users;
+    for (const ReportGroup& o : in.groups) {
+      if (o.experiment_path != g.experiment_path) continue;
+      users += (users.empty() ? "`" : ", `") + o.name + "`";
+      if (!o.sets.empty()) {
+        std::string sets;
+        for (const std::string& s : o.sets) sets += (sets.empty() ? "`" : "`, `") + s;
+        users += " (with " + sets + "`)";
+      }
+    }
     line();
-    line(fmt::format("The experiment file of `{}`, `{}`:", g.name, g.experiment_path));
+    line(fmt::format("The experiment file of {}, `{}`:", users, g.experiment_path));
     line();
     line("```toml");
     const std::string text = read_file(g.experiment_path);

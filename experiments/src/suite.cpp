@@ -35,6 +35,7 @@ struct LearningGroup {
   std::string name;             ///< [learning.<name>]
   std::string experiment_path;  ///< resolved against the suite file's folder
   std::vector<std::string> learners;
+  std::vector<std::string> sets;  ///< "table.key=value" applied to the experiment file
   std::shared_ptr<ExperimentFile> experiment;
   LearningProblem base;  ///< as the experiment file says, before backend/learner/seed
 };
@@ -122,10 +123,26 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
 
   for (const std::string& name : file.subtables("learning")) {
     const std::string table = "learning." + name;
-    file.require_keys_in(table, {"experiment", "learners", "max_iterations"});
+    file.require_keys_in(table, {"experiment", "learners", "max_iterations", "sets"});
+    // the name is part of file names (fig5_<group>.png)
+    if (name.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+        std::string::npos) {
+      throw InputError(file.where(table, "") +
+                       "a learning group's name may hold only letters, "
+                       "digits, '_' and '-': [" +
+                       table + "]");
+    }
     LearningGroup g;
     g.name = name;
     g.experiment = load_experiment(table, g.experiment_path);
+    // "table.key=value" changes of the experiment file for this group only (an ablation)
+    g.sets = file.strings(table, "sets").value_or(std::vector<std::string>{});
+    for (const std::string& assignment : g.sets) {
+      const std::string at = file.where(table, "sets");  // "<suite file>:<line>: "
+      g.experiment->set(assignment,
+                        at.substr(0, at.size() - 2) + ": " + table + ".sets '" + assignment + "'");
+    }
     g.base = load_learning_problem(catalog, *g.experiment);
     if (auto n = file.integer(table, "max_iterations")) {  // a budget for this suite only
       if (*n < 1 || *n > 1000000) {
@@ -567,12 +584,14 @@ void write_geometry(const Task& task, const std::string& path) {
 void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path& csv) {
   fs::create_directories(csv);
   store.export_csv(
-      "SELECT backend, policy, learner, seed, iteration, rollouts, batch_mean_cost, "
+      "SELECT grp AS \"group\", backend, policy, learner, seed, iteration, rollouts, "
+      "batch_mean_cost, "
       "noise_free_cost, success FROM learning_iterations ORDER BY grp, backend, learner, seed, "
       "iteration",
       (csv / "learning_iterations.csv").string());
   store.export_csv(
-      "SELECT backend, policy, learner, seed, learned, rollouts_to_success, iterations, "
+      "SELECT grp AS \"group\", backend, policy, learner, seed, learned, rollouts_to_success, "
+      "iterations, "
       "final_noise_free_cost, theta FROM learning_runs ORDER BY grp, backend, learner, seed",
       (csv / "learning_runs.csv").string());
   store.export_csv(
@@ -585,7 +604,8 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
                                spec.landscape.arrow_rollouts, spec.landscape.arrow_variance),
                    (csv / "arrows.csv").string());
   store.export_csv(
-      "SELECT source_backend, target_backend, policy, learner, seed, success, cost FROM transfer "
+      "SELECT grp AS \"group\", source_backend, target_backend, policy, learner, seed, success, "
+      "cost FROM transfer "
       "ORDER BY grp, source_backend, target_backend, learner, seed",
       (csv / "transfer.csv").string());
   store.export_csv("SELECT backend, step, x, y, theta FROM filmstrip ORDER BY backend, step",
@@ -733,7 +753,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   inputs.description = spec.description;
   inputs.backends = spec.backends;
   for (const LearningGroup& g : spec.groups) {
-    inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners});
+    inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners, g.sets});
   }
   inputs.landscape = spec.landscape.enabled;
   inputs.landscape_text =

@@ -23,6 +23,11 @@ grep -q "Figures were not made" "$out/a/report.md" || fail "report does not say 
 for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry; do
   [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
 done
+grep -q "## Learning: dmp_changed" "$out/a/report.md" || fail "report has no table for the second group"
+grep -q "^dmp_changed,box2d,dmp,reinforce," "$out/a/csv/learning_iterations.csv" ||
+  fail "learning_iterations.csv has no rows of group dmp_changed"
+grep -q "(with \`learner.reinforce.learning_rate=2e-7\`)" "$out/a/report.md" ||
+  fail "report does not say what the group's sets changed"
 total=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM runs" 2>/dev/null || echo "?")
 
 # the same with 1 job: identical exports
@@ -59,6 +64,12 @@ status=$?
 [ "$status" = 2 ] || fail "bad key exited $status, expected 2"
 grep -q "bad.toml:3: unknown key 'seedz'" "$out/d.log" || fail "bad key message: $(cat "$out/d.log")"
 [ -e "$out/d/results.sqlite" ] && fail "a bad suite file created a store"
+printf '[suite]\nbackends = ["box2d"]\n[learning.x]\nexperiment = "%s"\nsets = ["learner.pi2.hh=1"]\n' \
+  "$here/mini_dmp.toml" >"$out/bad3.toml"
+"$peglab" suite "$out/bad3.toml" --out "$out/g" >"$out/g.log" 2>&1
+[ $? = 2 ] || fail "a bad sets entry did not exit 2"
+grep -q "bad3.toml:5: learning.x.sets 'learner.pi2.hh=1': unknown key 'hh'" "$out/g.log" ||
+  fail "bad sets message: $(cat "$out/g.log")"
 printf '[suite]\nbackends = ["nosuch"]\n' >"$out/bad2.toml"
 "$peglab" suite "$out/bad2.toml" --out "$out/e" >"$out/e.log" 2>&1
 [ $? = 2 ] || fail "unknown backend did not exit 2"
@@ -67,7 +78,7 @@ grep -q "bad2.toml:2: unknown backend 'nosuch'" "$out/e.log" || fail "unknown ba
 # with figures, when matplotlib is there
 if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   "$peglab" suite "$suite" --out "$out/f" --jobs 2 >"$out/f.log" 2>&1 || fail "suite f exited $?"
-  for fig in fig1_filmstrip fig2_fd fig4_pi2 fig5_dmp; do
+  for fig in fig1_filmstrip fig2_fd fig4_pi2 fig5_dmp fig5_dmp_changed; do
     [ -s "$out/f/figures/$fig.png" ] || fail "figures/$fig.png missing"
     grep -q "figures/$fig.png" "$out/f/report.md" || fail "report does not link $fig.png"
   done

@@ -32,7 +32,8 @@ class ExperimentFile {
   /// works unquoted. Errors about an overridden key or a table the override created name
   /// "--set <assignment>" instead of a file line. InputError on "key" without "=" or a
   /// path through a value that is not a table.
-  void set(const std::string& assignment);
+  /// `origin` replaces "--set <assignment>" in those messages (e.g. a suite file's line).
+  void set(const std::string& assignment, const std::string& origin = "");
 
   /// Whether a table (dotted names for nested tables: "learner.pi2") is present.
   bool has_table(const std::string& table) const;
@@ -74,7 +75,7 @@ class ExperimentFile {
   ExperimentFile(std::string path, std::unique_ptr<Impl> impl);
   std::string path_;
   std::unique_ptr<Impl> impl_;
-  /// dotted names set or created by set(), with the assignment that did it
+  /// dotted names set or created by set(), with the label of the assignment that did it
   std::vector<std::pair<std::string, std::string>> overrides_;
 };
 

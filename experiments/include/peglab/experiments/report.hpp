@@ -15,6 +15,7 @@ struct ReportGroup {
   std::string policy;  ///< dmp or linear_gaussian
   std::string experiment_path;
   std::vector<std::string> learners;
+  std::vector<std::string> sets;  ///< changes of the experiment file for this group
 };
 
 struct ReportInputs {
