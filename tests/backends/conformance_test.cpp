@@ -181,6 +181,62 @@ TEST_CASE("body_pushed_into_a_static_box_stops_at_its_face") {
   }
 }
 
+TEST_CASE("box_enters_a_slot_only_slightly_wider_than_itself") {
+  // The bodies' surfaces are the defined boxes on every engine: a 1 m wide box pushed
+  // down into a slot 1.03 m wide (0.015 m each side, less than the 0.02 m that two
+  // Box2D skins of 0.01 m would keep) reaches the floor, centred, without touching the
+  // walls. The peg task's 0.05 m clearance depends on this.
+  auto world = make_world();
+  const double slot = 1.03, floor_y = -3.0;
+  for (const double side : {-1.0, 1.0}) {
+    BodyDef wall;
+    wall.name = side < 0 ? "left" : "right";
+    wall.type = BodyType::fixed;
+    wall.shape = BoxShape{1.0, 1.5};
+    wall.pose = Pose{side * (slot / 2 + 1.0), floor_y + 1.5, 0.0};
+    world->add_body(wall);
+  }
+  BodyDef floor;
+  floor.name = "floor";
+  floor.type = BodyType::fixed;
+  floor.shape = BoxShape{3.0, 0.5};
+  floor.pose = Pose{0.0, floor_y - 0.5, 0.0};
+  world->add_body(floor);
+  BodyDef box = free_box(1.0);
+  box.shape = BoxShape{0.5, 0.5};
+  box.pose = Pose{0.0, 1.0, 0.0};
+  const BodyId id = world->add_body(box);
+  int wall_contacts = 0;
+  for (int i = 0; i < 400; ++i) {
+    world->apply_wrench(id, Wrench{0.0, -2.0, 0.0});
+    world->step(0.01);
+    if (world->pose(id).y > floor_y + 0.6) wall_contacts += world->contact_summary().count;
+  }
+  const Pose p = world->pose(id);
+  const Capabilities& caps = world->capabilities();
+  INFO("final pose " << p.x << ", " << p.y << ", " << p.theta);
+  CHECK(wall_contacts == 0);  // it never touched a wall on the way down
+  CHECK(std::abs(p.x) < 1e-6);
+  CHECK(std::abs(p.theta) < 1e-6);
+  // resting on the floor: its bottom at floor_y within the engine's skin and tolerance
+  const double gap = (p.y - 0.5) - floor_y;
+  CHECK(gap >= -caps.position_tolerance - 1e-6);
+  CHECK(gap <= caps.contact_skin + caps.position_tolerance + 1e-6);
+}
+
+TEST_CASE("boxes_below_the_declared_minimum_size_are_refused") {
+  auto world = make_world();
+  const double least = world->capabilities().min_half_extent;
+  BodyDef small = free_box(1.0);
+  small.shape = BoxShape{std::max(least, 1e-3), 0.5};  // the least declared size is taken
+  CHECK_NOTHROW(world->add_body(small));
+  if (least > 0.0) {
+    small.name = "smaller";
+    small.shape = BoxShape{0.5, 0.9 * least};
+    CHECK_THROWS_AS(world->add_body(small), InputError);
+  }
+}
+
 TEST_CASE("friction_combines_as_the_geometric_mean") {
   // a box pressed onto a floor by N and pushed along it by T slides iff T > mu N,
   // with mu = sqrt(f_box f_floor) = sqrt(0.5 * 0.2)

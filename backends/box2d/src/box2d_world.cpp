@@ -3,6 +3,9 @@
 // Box2D already gives most of peglab's semantics: forces are cleared after each Step,
 // friction combines as sqrt(f1 f2) (b2MixFriction, peglab's rule) and the body angle
 // is the unwrapped sweep angle. What the adapter adds:
+// - each polygon is shrunk by b2_polygonRadius (0.01 m), the skin Box2D keeps around
+//   every polygon, so bodies touch at their defined boxes as on the other engines (the
+//   corners are rounded by 0.01 m); without it two touching boxes stay 0.02 m apart;
 // - mass and inertia are set exactly with SetMassData rather than derived from density;
 // - sleeping is disabled on every body;
 // - reset() rebuilds the b2World from the stored definitions, because an in-place reset
@@ -16,6 +19,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "peglab/backends/box2d.hpp"
@@ -24,15 +28,14 @@
 namespace peglab {
 namespace {
 
-constexpr double kSkin = 2.0 * b2_polygonRadius;  // gap kept by two touching polygons
-
 const Capabilities kBox2dCapabilities{
     .reports_penetration = true,
     .exact_reset = true,
     .double_precision = false,
-    .contact_skin = kSkin,
+    .contact_skin = 0.0,  // compensated: polygons are shrunk by their skin
     .position_tolerance = 2.0 * b2_linearSlop,
-    .contact_model = "sequential impulses, float, polygon skin 0.01 m per shape",
+    .min_half_extent = 2.0 * b2_polygonRadius,  // what is left after the skin is taken off
+    .contact_model = "sequential impulses, float, polygons shrunk by their 0.01 m skin",
 };
 
 struct Box2dSettings {
@@ -62,6 +65,13 @@ class Box2dWorld final : public World {
 
   BodyId add_body(const BodyDef& def) override {
     validate_body_def(def);
+    // the shrunk polygon needs some size left (Box2D asserts on a degenerate one)
+    if (std::min(def.shape.half_width, def.shape.half_height) <
+        kBox2dCapabilities.min_half_extent) {
+      throw InputError("box2d: body '" + def.name + "' needs half extents >= " +
+                       std::to_string(kBox2dCapabilities.min_half_extent) +
+                       " m (Box2D shrinks each polygon by its 0.01 m skin)");
+    }
     defs_.push_back(def);
     bodies_.push_back(create(def));
     return BodyId{static_cast<std::uint32_t>(defs_.size() - 1)};
@@ -151,9 +161,11 @@ class Box2dWorld final : public World {
     b2Body* body = world_->CreateBody(&bd);
     body->GetUserData().pointer = static_cast<uintptr_t>(bodies_.size());
 
+    // the polygon is shrunk by Box2D's skin (b2_polygonRadius), so that the surface it
+    // collides with is the defined box (corners rounded by 0.01 m), as on the other engines
     b2PolygonShape shape;
-    shape.SetAsBox(static_cast<float>(def.shape.half_width),
-                   static_cast<float>(def.shape.half_height));
+    shape.SetAsBox(static_cast<float>(def.shape.half_width - b2_polygonRadius),
+                   static_cast<float>(def.shape.half_height - b2_polygonRadius));
     b2FixtureDef fd;
     fd.shape = &shape;
     fd.density = 1.0f;  // replaced by SetMassData below
@@ -199,7 +211,7 @@ class Box2dWorld final : public World {
 BackendEntry box2d_backend() {
   BackendEntry e;
   e.name = "box2d";
-  e.description = "Box2D 2.4.1: float, sequential impulses, polygon skin 0.01 m";
+  e.description = "Box2D 2.4.1: float, sequential impulses, polygons shrunk by the 0.01 m skin";
   e.settings = {
       integer_param("velocity_iterations", 8, 1, 1000,
                     "velocity constraint iterations per step (Box2D's recommended 8)"),

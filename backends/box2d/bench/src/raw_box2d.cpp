@@ -34,7 +34,9 @@ b2Body* add_box(b2World& world, bool dynamic, double hw, double hh, double x, do
   bd.allowSleep = false;
   b2Body* body = world.CreateBody(&bd);
   b2PolygonShape shape;
-  shape.SetAsBox(static_cast<float>(hw), static_cast<float>(hh));
+  // shrunk by the skin, as the adapter does, so the surfaces are the defined boxes
+  shape.SetAsBox(static_cast<float>(hw - b2_polygonRadius),
+                 static_cast<float>(hh - b2_polygonRadius));
   b2FixtureDef fd;
   fd.shape = &shape;
   fd.density = 1.0f;

@@ -79,6 +79,7 @@ struct Capabilities {
   bool double_precision = false;     ///< the engine integrates in double, not float
   double contact_skin = 0.0;         ///< gap [m] a resting contact keeps between surfaces
   double position_tolerance = 0.0;  ///< how far [m] a resting contact may sink or float vs the skin
+  double min_half_extent = 0.0;     ///< add_body refuses a box with a smaller half extent [m]
   std::string_view contact_model;   ///< one line: how the engine resolves contact
 };
 
