@@ -96,7 +96,9 @@ expect_status 2 "learn unknown learner" "$peglab" learn "$here/experiments/seed_
 expect_text "$out/stderr" "known learners: fd, pi2, reinforce" "unknown learner lists the known ones"
 
 expect_status 2 "learn pi2 on the linear policy" "$peglab" learn "$here/experiments/seed_linear.toml" --learner pi2
-expect_text "$out/stderr" "seed_linear.toml:12: learner 'pi2' needs parameter-space" "PI2 needs the DMP, said before any run"
+policy_line=$(grep -n '^policy = ' "$here/experiments/seed_linear.toml" | cut -d: -f1)
+expect_text "$out/stderr" "seed_linear.toml:$policy_line: learner 'pi2' needs parameter-space" \
+  "PI2 needs the DMP, said before any run"
 
 # --set: a key as if the file said it; a bad one names the override
 expect_status 0 "learn --set" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner fd \

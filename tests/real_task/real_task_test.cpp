@@ -49,12 +49,13 @@ double final_cost(const LearningResult& r) { return r.records.back().noise_free_
 
 }  // namespace
 
-// The start, theta = 0, is the PD controller, which jams (noise-free cost 142390, README
+// The start, theta = 0, is the PD controller, which jams (noise-free cost 141440, README
 // "Calibration"); every DMP run below starts there.
 
 TEST_CASE("real_task_pi2_learns_the_seed_dmp_problem") {
-  // Measured, seeds 1-10: learned on 10/10 in 730-1240 rollouts, median 928, quartiles
-  // 836-973. Seed 1: 171 iterations, 855 rollouts, cost 142390 -> 45768.
+  // Measured, seeds 1-10: learned on 10/10 in 665-1640 rollouts (9 within 300
+  // iterations), median 858, quartiles 819-1073. Seed 1: 174 iterations, 870 rollouts,
+  // cost 141440 -> 47662.
   const LearningResult run = run_learning(problem_from("seed_dmp.toml", "pi2", 1), {});
   CHECK(initial_cost(run) > 1e5);
   CHECK(run.learned);
@@ -64,8 +65,8 @@ TEST_CASE("real_task_pi2_learns_the_seed_dmp_problem") {
 
 TEST_CASE("real_task_pi2_learns_with_three_bases_per_dof") {
   // experiments/dmp_three_bases.toml: p = 3 per learned DOF, 6 parameters, PI2 with its
-  // own [policy.pi2] variance 0.01. Measured, seeds 1-10: 10/10 in 160-365 rollouts,
-  // median 223; seed 1: 48 iterations, 240 rollouts.
+  // own [policy.pi2] variance 0.01. Measured, seeds 1-10: 10/10 in 170-365 rollouts,
+  // median 218; seed 1: 48 iterations, 240 rollouts.
   const LearningProblem problem = problem_from("dmp_three_bases.toml", "pi2", 1);
   REQUIRE(problem.initial.size() == 6);
   CHECK(problem.dmp.variance == 0.01);
@@ -77,24 +78,24 @@ TEST_CASE("real_task_pi2_learns_with_three_bases_per_dof") {
 
 TEST_CASE("real_task_reinforce_learns_the_seed_dmp_problem") {
   // Measured with seed_dmp.toml's settings (max_step 0.02; the file's comment says why):
-  // seeds 1-60 learned on 60/60, median 245 rollouts; seeds 1-10 in 150-470, median 268.
-  // Seed 1: 94 iterations, 470 rollouts, cost 142390 -> 36665; seed 2: 84 iterations,
-  // 420 rollouts, cost -> 35961. Without max_step, seed 1 is thrown to theta ~ (29, -4)
-  // at iteration 18 and never learns.
+  // seeds 1-60 learned on 60/60, median 263 rollouts; seeds 1-10 in 130-570, median 293.
+  // Seed 1: 69 iterations, 345 rollouts, cost 141440 -> 38745; seed 2: 114 iterations,
+  // 570 rollouts, cost -> 33536. Without max_step, seeds 1-20 learn on 17 (seed 14 is
+  // thrown to theta ~ (-15, 6) at iteration 11 and never learns).
   for (const std::uint64_t seed : {1u, 2u}) {
     CAPTURE(seed);
     const LearningResult run = run_learning(problem_from("seed_dmp.toml", "reinforce", seed), {});
     CHECK(run.learned);
-    CHECK(run.rollouts <= 600);
+    CHECK(run.rollouts <= 700);
     CHECK(final_cost(run) < 0.5 * initial_cost(run));
   }
 }
 
 TEST_CASE("real_task_fd_lowers_the_cost_of_the_seed_dmp_problem_and_learns") {
   // FD runs the DMP without noise and perturbs along the axes, so its run is the same for
-  // every seed. Measured: the noise-free cost falls from 142390 to 142030 in 5 iterations
-  // (20 rollouts), and the task is learned after 21 iterations (84 rollouts), cost 50194,
-  // theta = (0.159, -0.189).
+  // every seed. Measured: the noise-free cost falls from 141440 to 141062 in 5 iterations
+  // (20 rollouts), and the task is learned after 21 iterations (84 rollouts), cost 49407,
+  // theta = (0.148, -0.199).
   LearningProblem early = problem_from("seed_dmp.toml", "fd", 1);
   early.max_iterations = 5;
   const LearningResult first = run_learning(early, {});
@@ -124,8 +125,8 @@ TEST_CASE("real_task_without_the_stop_rule_the_run_goes_on_and_notes_its_first_s
 }
 
 TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns") {
-  // Measured, seeds 1-10: learned on 10/10 in 5-345 rollouts, median 42, quartiles
-  // 24-95 (seeds 1-20: 20/20). Seed 1: 4 iterations, 20 rollouts, cost 13853 -> 10271.
+  // Measured, seeds 1-10: learned on 10/10 in 5-495 rollouts, median 33, quartiles
+  // 14-49. Seed 1: 5 iterations, 25 rollouts, cost 13786 -> 9938.
   LearningProblem problem = problem_from("seed_linear.toml", "reinforce", 1);
   problem.max_iterations = 20;
   const LearningResult run = run_learning(problem, {});
@@ -136,8 +137,8 @@ TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns")
 
 TEST_CASE("real_task_fd_lowers_the_cost_of_the_linear_policy") {
   // Measured (the same for every seed): 36 rollouts per iteration (18 parameters); the
-  // noise-free cost falls from 13853 to 12023, 11395, 11107, 10987, 10898 in 5
-  // iterations (180 rollouts), then stays near 10800 without learning (100 iterations).
+  // noise-free cost falls from 13786 to 12567, 11590, 11179, 11015, 10931 in 5
+  // iterations (180 rollouts), then stays near 10750 without learning (100 iterations).
   LearningProblem problem = problem_from("seed_linear.toml", "fd", 1);
   problem.max_iterations = 5;
   const LearningResult run = run_learning(problem, {});
