@@ -2,20 +2,12 @@
 
 #include <string>
 
+#include "input_error.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 
 namespace peglab {
 namespace {
-
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 ParamSet task_params() {
   return ParamSet("task 'demo'", {real_param("slot_width", 1.1, 0.1, 20.0, "[m]"),
@@ -48,7 +40,7 @@ TEST_CASE("experiment_file_unknown_key_names_file_line_and_key") {
   const ExperimentFile f =
       ExperimentFile::parse("[task]\nslot_width = 1.2\nslot_widht = 1.3\n", "bad.toml");
   ParamSet p = task_params();
-  const std::string msg = error_of([&] { f.apply("task", p); });
+  const std::string msg = test::input_error_of([&] { f.apply("task", p); });
   CHECK(msg.rfind("bad.toml:3: ", 0) == 0);
   CHECK(msg.find("slot_widht") != std::string::npos);
 }
@@ -56,29 +48,32 @@ TEST_CASE("experiment_file_unknown_key_names_file_line_and_key") {
 TEST_CASE("experiment_file_out_of_range_and_wrong_type_name_file_line_and_key") {
   ParamSet p = task_params();
   const ExperimentFile range = ExperimentFile::parse("[task]\n\nhorizon = 5000\n", "r.toml");
-  const std::string msg = error_of([&] { range.apply("task", p); });
+  const std::string msg = test::input_error_of([&] { range.apply("task", p); });
   CHECK(msg.rfind("r.toml:3: ", 0) == 0);
   CHECK(msg.find("horizon") != std::string::npos);
   CHECK(msg.find("[1, 1000]") != std::string::npos);
   const ExperimentFile type = ExperimentFile::parse("[task]\nhorizon = \"long\"\n", "t.toml");
-  CHECK(error_of([&] { type.apply("task", p); }).rfind("t.toml:2: ", 0) == 0);
+  CHECK(test::input_error_of([&] { type.apply("task", p); }).rfind("t.toml:2: ", 0) == 0);
   const ExperimentFile task = ExperimentFile::parse("[experiment]\ntask = 3\n", "s.toml");
-  CHECK(error_of([&] { (void)task.string("experiment", "task"); }).rfind("s.toml:2: ", 0) == 0);
+  CHECK(test::input_error_of([&] {
+          (void)task.string("experiment", "task");
+        }).rfind("s.toml:2: ", 0) == 0);
 }
 
 TEST_CASE("experiment_file_syntax_error_names_the_line") {
-  const std::string msg =
-      error_of([] { (void)ExperimentFile::parse("[task]\nslot_width = = 1\n", "syn.toml"); });
+  const std::string msg = test::input_error_of(
+      [] { (void)ExperimentFile::parse("[task]\nslot_width = = 1\n", "syn.toml"); });
   CHECK(msg.rfind("syn.toml:2: ", 0) == 0);
 }
 
 TEST_CASE("experiment_file_rejects_unknown_keys_and_tables") {
   const ExperimentFile f =
       ExperimentFile::parse("[experiment]\ntask = \"a\"\ncolour = \"red\"\n[extra]\n", "k.toml");
-  const std::string msg = error_of([&] { f.require_keys_in("experiment", {"task"}); });
+  const std::string msg = test::input_error_of([&] { f.require_keys_in("experiment", {"task"}); });
   CHECK(msg.rfind("k.toml:3: ", 0) == 0);
   CHECK(msg.find("colour") != std::string::npos);
-  const std::string tables = error_of([&] { f.require_subtables_in("", {"experiment"}); });
+  const std::string tables =
+      test::input_error_of([&] { f.require_subtables_in("", {"experiment"}); });
   CHECK(tables.rfind("k.toml:4: ", 0) == 0);
   CHECK(tables.find("extra") != std::string::npos);
 }
@@ -111,21 +106,23 @@ TEST_CASE("experiment_file_errors_about_an_override_name_the_override") {
   ExperimentFile f = ExperimentFile::parse(kFile, "demo.toml");
   f.set("task.horizon=5000");
   ParamSet p = task_params();
-  std::string msg = error_of([&] { f.apply("task", p); });
+  std::string msg = test::input_error_of([&] { f.apply("task", p); });
   CHECK(msg.rfind("--set task.horizon=5000: ", 0) == 0);
   CHECK(msg.find("[1, 1000]") != std::string::npos);
   f.set("extra.key=1");
-  msg = error_of([&] { f.require_subtables_in("", {"experiment", "task"}); });
+  msg = test::input_error_of([&] { f.require_subtables_in("", {"experiment", "task"}); });
   CHECK(msg.rfind("--set extra.key=1: ", 0) == 0);
   CHECK(msg.find("[extra]") != std::string::npos);
   // a key the file has keeps its file line when another key is overridden
-  msg = error_of([&] { f.require_keys_in("task", {"horizon"}); });
+  msg = test::input_error_of([&] { f.require_keys_in("task", {"horizon"}); });
   CHECK(msg.rfind("demo.toml:6: ", 0) == 0);
-  CHECK(error_of([&] { f.set("no_equals_sign"); }).find("expected table.key=value") !=
+  CHECK(test::input_error_of([&] { f.set("no_equals_sign"); }).find("expected table.key=value") !=
         std::string::npos);
-  CHECK(error_of([&] { f.set("experiment.task.x=1"); }).find("is a value, not a table") !=
+  CHECK(test::input_error_of([&] {
+          f.set("experiment.task.x=1");
+        }).find("is a value, not a table") != std::string::npos);
+  CHECK(test::input_error_of([&] { f.set(".x=1"); }).find("expected table.key=value") !=
         std::string::npos);
-  CHECK(error_of([&] { f.set(".x=1"); }).find("expected table.key=value") != std::string::npos);
 }
 
 }  // namespace peglab

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "input_error.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/experiment_file.hpp"
@@ -12,15 +13,6 @@
 
 namespace peglab {
 namespace {
-
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The first backend this build has: the resolution does not depend on the engine, but it
 // creates one world to fail early on bad settings.
@@ -81,7 +73,7 @@ TEST_CASE("learning_problem_linear_policy_per_learner_variance_and_fd_without_no
   CHECK(with_learner(reinforce, file, "fd").linear.variance == Eigen::Vector3d::Zero());
   // PI^2 needs parameter-space records, which the linear policy cannot give: refused at
   // load, naming the policy's line, rather than failing in the first update
-  const std::string msg = error_of([&] { (void)with_learner(reinforce, file, "pi2"); });
+  const std::string msg = test::input_error_of([&] { (void)with_learner(reinforce, file, "pi2"); });
   CHECK(msg.rfind("linear.toml:2: ", 0) == 0);
   CHECK(msg.find("parameter-space") != std::string::npos);
 }
@@ -108,7 +100,9 @@ TEST_CASE("learning_problem_dmp_bases_from_basis_count_or_arrays") {
   CHECK(arrays.dmp.widths == std::vector<double>{3.0, 4.0});
   CHECK(arrays.initial.size() == 4);
 
-  auto error = [&](const std::string& extra) { return error_of([&] { (void)load(extra); }); };
+  auto error = [&](const std::string& extra) {
+    return test::input_error_of([&] { (void)load(extra); });
+  };
   std::string msg = error("centres = [0.9, 0.5]\n");
   CHECK(msg.rfind("b.toml:7: ", 0) == 0);
   CHECK(msg.find("go together") != std::string::npos);
@@ -131,7 +125,7 @@ TEST_CASE("learning_problem_stop_rule_is_a_named_key") {
   CHECK_FALSE(load_learning_problem(
                   catalog, ExperimentFile::parse(head + "stop_when_learned = false\n", "b.toml"))
                   .stop_when_learned);
-  const std::string msg = error_of([&] {
+  const std::string msg = test::input_error_of([&] {
     (void)load_learning_problem(catalog,
                                 ExperimentFile::parse(head + "stop_when_learned = 1\n", "c.toml"));
   });
@@ -149,25 +143,27 @@ TEST_CASE("learning_problem_bad_policy_tables_name_file_line_and_key") {
   };
   // a table for a learner that does not exist
   std::string msg =
-      error_of([&] { load(dmp_file(backend, "[policy.reinforse]\nvariance = 1\n")); });
+      test::input_error_of([&] { load(dmp_file(backend, "[policy.reinforse]\nvariance = 1\n")); });
   CHECK(msg.rfind("bad.toml:7: ", 0) == 0);
   CHECK(msg.find("policy.reinforse") != std::string::npos);
   // a mistyped key in another learner's table fails too, before any run
-  msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvarience = 1e-5\n")); });
+  msg = test::input_error_of(
+      [&] { load(dmp_file(backend, "[policy.reinforce]\nvarience = 1e-5\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
   CHECK(msg.find("varience") != std::string::npos);
   // and in another learner's [learner.<name>] table
-  msg = error_of([&] { load(dmp_file(backend, "[learner.fd]\ndelat = 0.1\n")); });
+  msg = test::input_error_of([&] { load(dmp_file(backend, "[learner.fd]\ndelat = 0.1\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
   CHECK(msg.find("delat") != std::string::npos);
   // out of range
-  msg = error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvariance = -1\n")); });
+  msg =
+      test::input_error_of([&] { load(dmp_file(backend, "[policy.reinforce]\nvariance = -1\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
   // the exploration space is the learner's to choose
-  msg = error_of([&] { load(dmp_file(backend, "exploration = 1\n")); });
+  msg = test::input_error_of([&] { load(dmp_file(backend, "exploration = 1\n")); });
   CHECK(msg.rfind("bad.toml:7: ", 0) == 0);
   CHECK(msg.find("'exploration'") != std::string::npos);
-  msg = error_of([&] { load(dmp_file(backend, "[policy.pi2]\nexploration = 2\n")); });
+  msg = test::input_error_of([&] { load(dmp_file(backend, "[policy.pi2]\nexploration = 2\n")); });
   CHECK(msg.rfind("bad.toml:8: ", 0) == 0);
 }
 

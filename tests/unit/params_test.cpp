@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "input_error.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/core/params.hpp"
 
@@ -13,15 +14,6 @@ ParamSet sample() {
   return ParamSet("task 'demo'", {real_param("length", 4.0, 0.1, 20.0, "length [m]"),
                                   integer_param("steps", 300, 1, 1000, "steps"),
                                   bool_param("verbose", false, "talk")});
-}
-
-std::string message_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
@@ -45,7 +37,7 @@ TEST_CASE("params_accept_values_in_range_from_text") {
 
 TEST_CASE("params_reject_out_of_range_naming_key_and_range") {
   ParamSet p = sample();
-  const std::string msg = message_of([&] { p.set("length", 30.0); });
+  const std::string msg = test::input_error_of([&] { p.set("length", 30.0); });
   CHECK(msg.find("length") != std::string::npos);
   CHECK(msg.find("[0.1, 20]") != std::string::npos);
   CHECK(p.real("length") == 4.0);  // unchanged
@@ -53,7 +45,7 @@ TEST_CASE("params_reject_out_of_range_naming_key_and_range") {
 
 TEST_CASE("params_reject_unknown_keys_listing_the_known_ones") {
   ParamSet p = sample();
-  const std::string msg = message_of([&] { p.set_from_string("lenght", "1"); });
+  const std::string msg = test::input_error_of([&] { p.set_from_string("lenght", "1"); });
   CHECK(msg.find("lenght") != std::string::npos);
   CHECK(msg.find("length, steps, verbose") != std::string::npos);
 }
