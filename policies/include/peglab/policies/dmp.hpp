@@ -21,7 +21,9 @@ namespace peglab {
 enum class Exploration {
   none,       ///< deterministic
   parameter,  ///< eps_t ~ N(0, variance I_p) added to theta_d at every step (eq. 8, PI^2)
-  action,     ///< eps_t ~ N(0, variance) added to each action (eq. 13, REINFORCE)
+  /// eps_t ~ N(0, variance) added to each action (eq. 13-15, REINFORCE); the seed's
+  /// eq. 56-57 write bᵀΣb instead, the parameter-space variance of eq. 10
+  action,
 };
 
 struct DmpConfig {
