@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/learners/builtin.hpp"
