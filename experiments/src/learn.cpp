@@ -50,8 +50,8 @@ int run_learn(const Catalog& catalog, const LearnArgs& args) {
     fmt::print(
         "task first learned after {} iterations and {} rollouts; ran {} iterations ({} rollouts), "
         "last noise-free cost {:.6g}, success {}\n",
-        result.iterations_to_success, result.rollouts_to_success, iterations, result.rollouts,
-        result.records.back().noise_free_cost, result.records.back().success);
+        result.first_success()->iteration, result.first_success()->rollouts, iterations,
+        result.rollouts, result.records.back().noise_free_cost, result.records.back().success);
   } else {
     fmt::print("not learned within {} iterations ({} rollouts); last noise-free cost {:.6g}\n",
                problem.max_iterations, result.rollouts,

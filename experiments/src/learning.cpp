@@ -344,12 +344,7 @@ LearningResult run_learning(const LearningProblem& problem,
     record.success = evaluator.succeeded();
     if (on_iteration) on_iteration(record);
     result.records.push_back(record);
-    if (record.success && !result.learned) {
-      result.learned = true;
-      result.iterations_to_success = iteration;
-      result.rollouts_to_success = result.rollouts;
-      result.learned_theta = record.theta;
-    }
+    result.learned = result.learned || record.success;
     if (record.success && problem.stop_when_learned) break;  // the stop rule
   }
   return result;

@@ -325,15 +325,15 @@ Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::st
                                  rec.noise_free_cost, static_cast<long long>(rec.success)});
     }
     const IterationRecord& last = r.records.back();
-    StoreRows run{
-        "learning_runs",
-        {{key, group, problem.policy_name, problem.backend_name, problem.learner_name,
-          static_cast<long long>(problem.seed), static_cast<long long>(r.learned),
-          r.learned ? StoreValue{static_cast<long long>(r.rollouts_to_success)} : StoreValue{},
-          static_cast<long long>(last.iteration), last.noise_free_cost,
-          // the learned policy (the first that succeeded) is what transfer and the
-          // filmstrip run; with the default stop rule it is also the last theta
-          join_theta(r.learned ? r.learned_theta : last.theta)}}};
+    const IterationRecord* first = r.first_success();
+    StoreRows run{"learning_runs",
+                  {{key, group, problem.policy_name, problem.backend_name, problem.learner_name,
+                    static_cast<long long>(problem.seed), static_cast<long long>(r.learned),
+                    first ? StoreValue{static_cast<long long>(first->rollouts)} : StoreValue{},
+                    static_cast<long long>(last.iteration), last.noise_free_cost,
+                    // the learned policy (the first that succeeded) is what transfer and the
+                    // filmstrip run; with the default stop rule it is also the last theta
+                    join_theta(first ? first->theta : last.theta)}}};
     return {iterations, run};
   };
   return u;

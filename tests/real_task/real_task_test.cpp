@@ -116,10 +116,11 @@ TEST_CASE("real_task_without_the_stop_rule_the_run_goes_on_and_notes_its_first_s
   const LearningResult run = run_learning(problem, {});
   CHECK(run.learned);
   REQUIRE(run.records.size() == 26u);  // iterations 0-25
-  CHECK(run.iterations_to_success == 21);
-  CHECK(run.rollouts_to_success == 84);
+  REQUIRE(run.first_success() != nullptr);
+  CHECK(run.first_success()->iteration == 21);
+  CHECK(run.first_success()->rollouts == 84);
   CHECK(run.rollouts == 100);
-  CHECK(run.learned_theta == run.records[21].theta);
+  CHECK(run.first_success() == &run.records[21]);
   CHECK(run.records[21].success);
   CHECK_FALSE(run.records[20].success);
 }

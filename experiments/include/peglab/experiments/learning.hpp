@@ -104,11 +104,14 @@ struct LearningResult {
   bool learned = false;  ///< a noise-free rollout succeeded at some iteration
   bool stopped = false;  ///< interrupted through the stop flag
   long rollouts = 0;     ///< batch rollouts in the whole run
-  /// At the first success (when learned): the iteration, the batch rollouts used until
-  /// then, and theta. With stop_when_learned these are the run's last.
-  int iterations_to_success = 0;
-  long rollouts_to_success = 0;
-  Eigen::VectorXd learned_theta;
+  /// The record of the first noise-free success (its iteration, rollouts so far and
+  /// theta), null if none; with stop_when_learned it is the last record.
+  const IterationRecord* first_success() const {
+    for (const IterationRecord& r : records) {
+      if (r.success) return &r;
+    }
+    return nullptr;
+  }
 };
 
 /// The loop above. on_iteration (may be empty) sees every record as it is made; stop
