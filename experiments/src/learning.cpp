@@ -93,9 +93,7 @@ void apply_basis_arrays(DmpConfig& c, const ExperimentFile& file,
       throw InputError(file.where(widths_table, "widths") + "every width must be finite and > 0");
     }
   }
-  c.centres = *centres;
-  c.widths = *widths;
-  for (auto& w : c.weights) w.assign(centres->size(), w.empty() ? 0.0 : w.front());
+  set_bases(c, *centres, *widths);
 }
 
 // The policy for the problem's learner: [policy], then [policy.<learner>] over it (so

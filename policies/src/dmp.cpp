@@ -1,4 +1,5 @@
 #include <cmath>
+#include <utility>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/policies/dmp.hpp"
@@ -23,27 +24,30 @@ DmpPolicy::DmpPolicy(DmpConfig config) : config_(std::move(config)) {
   }
 }
 
+void set_bases(DmpConfig& config, std::vector<double> centres, std::vector<double> widths) {
+  if (centres.empty() || widths.size() != centres.size()) {
+    throw InputError("dmp: one width per centre, and at least one, is needed");
+  }
+  for (auto& w : config.weights) w.assign(centres.size(), w.empty() ? 0.0 : w.front());
+  config.centres = std::move(centres);
+  config.widths = std::move(widths);
+}
+
 void spread_bases(DmpConfig& config, int p) {
   if (p < 2) throw InputError("dmp: spread_bases needs p >= 2 basis functions");
   if (!(config.final_phase > 0.0 && config.final_phase < 1.0)) {
     throw InputError("dmp: final_phase must be in (0, 1)");
   }
-  config.centres.resize(static_cast<std::size_t>(p));
-  config.widths.resize(static_cast<std::size_t>(p));
-  for (int j = 0; j < p; ++j) {
-    config.centres[static_cast<std::size_t>(j)] =
-        std::pow(config.final_phase, static_cast<double>(j) / (p - 1));
+  const auto n = static_cast<std::size_t>(p);
+  std::vector<double> centres(n), widths(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    centres[j] = std::pow(config.final_phase, static_cast<double>(j) / (p - 1));
   }
-  for (int j = 0; j < p; ++j) {
-    const int next = j + 1 < p ? j + 1 : j - 1;
-    const double d = config.centres[static_cast<std::size_t>(j)] -
-                     config.centres[static_cast<std::size_t>(next)];
-    config.widths[static_cast<std::size_t>(j)] = 4.0 * std::log(2.0) / (d * d);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double d = centres[j] - centres[j + 1 < n ? j + 1 : j - 1];
+    widths[j] = 4.0 * std::log(2.0) / (d * d);
   }
-  for (auto& w : config.weights) {
-    const double first = w.empty() ? 0.0 : w.front();
-    w.assign(static_cast<std::size_t>(p), first);
-  }
+  set_bases(config, std::move(centres), std::move(widths));
 }
 
 void DmpPolicy::set_weights(Dof dof, const std::vector<double>& weights) {

@@ -43,11 +43,15 @@ struct DmpConfig {
   std::array<bool, kDofCount> explored{true, true, true};
 };
 
+/// Sets the bases (one width per centre) and gives every DOF one weight per basis, each
+/// the DOF's first weight: the normalised activations sum to 1, so the initial forcing is
+/// the same as with one basis of that weight.
+void set_bases(DmpConfig& config, std::vector<double> centres, std::vector<double> widths);
+
 /// p >= 2 basis functions spread evenly in time over the episode: c_j = z_T^(j / (p - 1)),
 /// the phase at t_j = j T / (p - 1), from 1 down to final_phase; h_j = 4 ln 2 / d_j^2 with
 /// d_j the distance to the next centre (the previous one for the last), so that
-/// neighbouring basis functions cross at half height. Sets config.centres and widths and
-/// resizes each DOF's weights to p copies of its first weight.
+/// neighbouring basis functions cross at half height. Sets them with set_bases.
 void spread_bases(DmpConfig& config, int p);
 
 class DmpPolicy final : public Policy {
