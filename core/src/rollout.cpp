@@ -13,9 +13,11 @@ bool state_in_bounds(const State& s, const EpisodeSpec& e) {
          std::abs(s[4]) <= e.speed_bound && std::abs(s[5]) <= e.speed_bound;
 }
 
-RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task)
+RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task, int substeps)
     : world_(std::move(world)), task_(task) {
   if (!world_) throw RunError("RolloutRunner needs a world");
+  if (substeps < 0) throw RunError("RolloutRunner: substeps must be >= 0");
+  substeps_ = substeps > 0 ? substeps : task_.episode().substeps;
   if (world_->body_count() != 0) throw RunError("RolloutRunner needs an empty world");
   world_->set_gravity(task_.episode().gravity);
   body_ = task_.build(*world_);
@@ -37,7 +39,7 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
 
   world_->reset();
   policy.begin_episode(ep);
-  const double dt = ep.physics_dt();
+  const double dt = physics_dt();
 
   State s = make_state(world_->pose(body_), world_->velocity(body_));
   out.states[0] = s;
@@ -48,7 +50,7 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
     const Action a = policy.act(t, s, rng, record);
     out.actions[ti] = a;
     const Wrench w{a[0], a[1], a[2]};
-    for (int k = 0; k < ep.substeps; ++k) {
+    for (int k = 0; k < substeps_; ++k) {
       world_->apply_wrench(body_, w);  // a wrench lasts one physics step
       world_->step(dt);
     }

@@ -20,6 +20,7 @@ PegInsertionTask::PegInsertionTask(const PegInsertionConfig& c) : config_(c) {
   episode_.control_period = c.control_period;
   episode_.substeps = c.substeps;
   episode_.gravity = Vec2{0.0, 0.0};
+  episode_.clearance = 0.5 * (c.slot_width - c.peg_width);
   episode_.position_bound = c.position_bound;
   episode_.speed_bound = c.speed_bound;
   episode_.angle_bound = 1000.0;  // many turns is odd but not a blow-up

@@ -36,8 +36,10 @@ bool state_in_bounds(const State& s, const EpisodeSpec& episode);
 /// A world with a task's scene built into it, ready to run episodes.
 class RolloutRunner {
  public:
-  /// Builds task's scene into world (which must be empty).
-  RolloutRunner(std::unique_ptr<World> world, const Task& task);
+  /// Builds task's scene into world (which must be empty). substeps > 0 replaces the
+  /// episode's physics substeps per control step (a refinement of the physics step that
+  /// keeps the control period, so the same policy acts at the same times); 0 keeps them.
+  RolloutRunner(std::unique_ptr<World> world, const Task& task, int substeps = 0);
 
   /// Runs one episode from the task's initial state into out (buffers reused).
   void run(Policy& policy, RandomStream& rng, Trajectory& out);
@@ -45,11 +47,16 @@ class RolloutRunner {
   World& world() { return *world_; }
   const Task& task() const { return task_; }
   BodyId controlled_body() const { return body_; }
+  /// Physics steps per control step in use.
+  int substeps() const { return substeps_; }
+  /// The physics step in use [s]: the control period over substeps().
+  double physics_dt() const { return task_.episode().control_period / substeps_; }
 
  private:
   std::unique_ptr<World> world_;
   const Task& task_;
   BodyId body_{};
+  int substeps_ = 1;
 };
 
 /// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state.

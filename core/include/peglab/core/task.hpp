@@ -20,6 +20,11 @@ struct EpisodeSpec {
   double control_period = 0.1;          ///< [s] an action is held this long
   int substeps = 10;                    ///< physics steps per control step
   Vec2 gravity{};                       ///< [m/s^2]
+  /// The smallest gap [m] the task's outcome depends on (e.g. a slot's clearance per
+  /// side), 0 if none is declared. Refinement reports how far the controlled body moves in
+  /// one physics step at impact against it: a step that crosses a good part of the gap
+  /// decides contacts by its own size.
+  double clearance = 0.0;
   /// Divergence guard: a rollout whose state is non-finite or leaves this box
   /// (|x|,|y| <= position_bound [m], |theta| <= angle_bound [rad],
   /// speeds <= speed_bound [m/s, rad/s]) is stopped and flagged.

@@ -80,7 +80,10 @@ struct Capabilities {
   double contact_skin = 0.0;         ///< gap [m] a resting contact keeps between surfaces
   double position_tolerance = 0.0;  ///< how far [m] a resting contact may sink or float vs the skin
   double min_half_extent = 0.0;     ///< add_body refuses a box with a smaller half extent [m]
-  std::string_view contact_model;   ///< one line: how the engine resolves contact
+  /// A body sliding along a surface stays on it. False where the contact model pushes
+  /// sliding contacts apart (MuJoCo's convex soft contacts: a box sliding at 3 m/s hops).
+  bool rigid_sliding = true;
+  std::string_view contact_model;  ///< one line: how the engine resolves contact
 };
 
 /// A planar rigid-body world. Non-copyable; bodies are referred to by BodyId.

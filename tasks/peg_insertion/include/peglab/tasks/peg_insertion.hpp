@@ -24,8 +24,10 @@ struct PegInsertionConfig {
   double start_x = 0.0, start_y = 4.0, start_theta = 0.0;                ///< [m, m, rad]
   double goal_x = 0.0, goal_y = -9.0, goal_theta = -1.5707963267948966;  ///< [m, m, rad]
   int horizon = 300;                                                     ///< control steps
-  double control_period = 0.02;   ///< [s]; 300 steps = 6 s, the PD settles in about 2 s
-  int substeps = 4;               ///< physics steps per control step (dt = 5 ms)
+  double control_period = 0.02;  ///< [s]; 300 steps = 6 s, the PD settles in about 2 s
+  /// physics steps per control step: 32 (dt = 0.625 ms), chosen by the refinement study
+  /// (README "Physics step"); 4 (dt = 5 ms) is the seed-like coarse step
+  int substeps = 32;
   double success_distance = 0.5;  ///< goal-pose distance under which the episode succeeds
   double position_bound = 100.0;  ///< [m] divergence box for |x|, |y|
   double speed_bound = 100.0;     ///< [m/s, rad/s] divergence bound on speeds
