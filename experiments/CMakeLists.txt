@@ -7,7 +7,7 @@ find_package(SQLite3 REQUIRED)
 
 add_library(peglab_experiments
   src/catalog.cpp src/settings.cpp src/experiment_file.cpp src/learning.cpp src/learn.cpp
-  src/store.cpp src/report.cpp src/suite.cpp src/commands.cpp)
+  src/store.cpp src/report.cpp src/suite.cpp src/refine.cpp src/commands.cpp)
 add_library(peglab::experiments ALIAS peglab_experiments)
 target_include_directories(peglab_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_experiments

@@ -13,6 +13,7 @@
 #include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/settings.hpp"
 #include "peglab/experiments/suite.hpp"
 
@@ -287,6 +288,42 @@ int run_cli(int argc, char** argv) {
   compare->add_option("--out", compare_args.out,
                       "write every trajectory to one CSV with a leading backend column");
 
+  RefineArgs refine_args;
+  CLI::App* refine = app.add_subcommand(
+      "refine",
+      "the same episode on every engine over a ladder of physics steps: where each converges");
+  refine->add_option("--task", refine_args.task, "task name")->capture_default_str();
+  refine
+      ->add_option("--backends", refine_args.backends,
+                   "comma-separated backends (default: every built backend)")
+      ->delimiter(',');
+  refine->add_option("--policy", refine_args.policy, "policy name")->capture_default_str();
+  refine->add_option("--set", refine_args.sets, kSetHelp)->allow_extra_args(false);
+  refine->add_option("--seed", refine_args.seed, "seed of the rollouts' random stream")
+      ->capture_default_str();
+  refine
+      ->add_option("--substeps", refine_args.substeps,
+                   "comma-separated physics substeps per control step, increasing; the last is "
+                   "the reference (default 1,2,4,...,256)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
+  refine
+      ->add_option("--tolerance", refine_args.tolerance,
+                   "largest pose deviation [m, rad] from the finest run that counts as converged")
+      ->check(CLI::Range(0.0, 1e3))
+      ->capture_default_str();
+  refine
+      ->add_option("--perturb", refine_args.perturb,
+                   "size eps of start perturbations [m, rad]: each dynamic body's x, y, theta "
+                   "moved uniformly in [-eps, eps]")
+      ->check(CLI::Range(0.0, 1.0));
+  refine->add_option("--samples", refine_args.samples, "perturbed reruns per physics step")
+      ->check(CLI::Range(0, 10000));
+  refine->add_option("--jobs", refine_args.jobs, "episodes in parallel (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  refine->add_option("--out", refine_args.out,
+                     "write one CSV row per engine and physics step (the ladder tables)");
+
   LearnArgs learn_args;
   CLI::App* learn = app.add_subcommand(
       "learn", "learn a policy as an experiment file says; one line and one CSV row per iteration");
@@ -338,6 +375,7 @@ int run_cli(int argc, char** argv) {
     }
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
     if (compare->parsed()) return run_compare(catalog, compare_args);
+    if (refine->parsed()) return run_refine(catalog, refine_args);
     if (learn->parsed()) return run_learn(catalog, learn_args);
     if (suite->parsed()) return run_suite(catalog, suite_args);
   } catch (const InputError& e) {

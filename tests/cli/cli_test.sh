@@ -77,6 +77,39 @@ expect_status 2 "compare unknown backend" "$peglab" compare --backends box2d,nos
 expect_text "$out/stderr" "unknown backend 'nosuch'" "compare names the unknown backend"
 expect_status 2 "compare bad prefix" "$peglab" compare --backends box2d --set nosuch.key=1
 
+# refine: the same episode over a ladder of physics steps on every engine
+expect_status 0 "refine" "$peglab" refine --policy dmp --set policy.theta_y=1.5 --substeps 8,16,32 \
+  --backends box2d --out "$out/refine.csv"
+expect_text "$out/stdout" "box2d: converged" "refine prints each engine's verdict"
+expect_text "$out/stdout" "<- converged" "refine marks the converged step"
+head -n 1 "$out/refine.csv" | grep -q '^backend,substeps,dt,outcome,' || fail "refine CSV header"
+rows=$(($(wc -l <"$out/refine.csv") - 1))
+[ "$rows" = 3 ] || fail "refine CSV has $rows rows, expected 3 (one per step)"
+expect_status 0 "refine perturbed" "$peglab" refine --policy dmp --set policy.theta_y=1.5 \
+  --substeps 8,16 --backends box2d --perturb 1e-6 --samples 2
+expect_text "$out/stdout" "perturbed (1e-06, 2 each)" "refine reports the perturbed reruns"
+expect_status 2 "refine decreasing ladder" "$peglab" refine --substeps 8,4 --out "$out/never.csv"
+expect_text "$out/stderr" "strictly increasing" "refine says what is wrong with the ladder"
+[ -e "$out/never.csv" ] && fail "a refused refine wrote its --out file"
+expect_status 2 "refine samples without perturb" "$peglab" refine --samples 3
+expect_status 2 "refine unknown backend" "$peglab" refine --backends nosuch
+expect_text "$out/stderr" "unknown backend 'nosuch'" "refine names the unknown backend"
+expect_status 2 "refine unwritable out" "$peglab" refine --substeps 1,2 --backends box2d \
+  --out /nonexistent-dir/x.csv
+expect_status 0 "refine help" "$peglab" refine --help
+# the issue's case (README "Physics step"): at the finest step every engine ends the same
+# way, within 0.05 m of the others
+expect_status 0 "refine the edge case" "$peglab" refine --policy dmp --set policy.theta_y=0.1151 \
+  --set policy.theta_theta=-0.1921 --out "$out/edge.csv"
+awk -F, 'NR > 1 && $2 == 256 {n++; o[n] = $4; x[n] = $6; y[n] = $7}
+  END {
+    if (n < 2) exit 1
+    for (i = 2; i <= n; i++) {
+      if (o[i] != o[1]) exit 1
+      d = sqrt((x[i] - x[1])^2 + (y[i] - y[1])^2); if (d > 0.05) exit 1
+    }
+  }' "$out/edge.csv" || fail "at 256 substeps the engines differ in outcome or by > 0.05 m: $(grep ',256,' "$out/edge.csv")"
+
 # learning: the seed's DMP problem with PI2 learns; 1 and 2 threads give identical records
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 expect_status 0 "learn pi2 1 thread" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner pi2 \
