@@ -17,6 +17,9 @@
 //                       time: below 1 and 2 when other processes took CPU time).
 //   reset/<backend>     World::reset() right after an episode (manual time), and
 //                       reset_fresh_us, a reset of a world that was just reset.
+//   step_cost/<backend> peglab episodes at the default physics step (32 substeps) and at
+//                       the seed-like one (4), alternated: ms_per_rollout_default,
+//                       ms_per_rollout_seed_step and cost_ratio = default / seed-like.
 // And, engine-free: learner_tell/<fd|reinforce|pi2>, one tell() on a synthetic batch of
 // the seed's shape (2 parameters, 300 steps; 5 rollouts, FD's own 4 = 2 x 2 perturbations).
 #include <benchmark/benchmark.h>
@@ -85,7 +88,7 @@ const peglab::PegInsertionTask& peg_task() {
   return task;
 }
 
-/// Physics steps per episode (300 control steps x 4 substeps).
+/// Physics steps per episode (300 control steps x the default 32 substeps).
 int physics_steps_per_episode() {
   const peglab::EpisodeSpec& e = peg_task().episode();
   return e.horizon * e.substeps;
@@ -93,8 +96,9 @@ int physics_steps_per_episode() {
 
 /// One peglab rollout of the peg scene under the seed's PD controller (K = 1, D = 0.5).
 struct PeglabRollout {
-  explicit PeglabRollout(const char* backend)
-      : runner(backends().at(backend).create(), peg_task()), policy(1.0, 0.5) {}
+  /// substeps 0: the task's own (32)
+  explicit PeglabRollout(const char* backend, int substeps = 0)
+      : runner(backends().at(backend).create(), peg_task(), substeps), policy(1.0, 0.5) {}
 
   void run() {
     peglab::RandomStream rng(peglab::StreamKey{1, 0, 0, 0});
@@ -260,6 +264,33 @@ void reset_cost(benchmark::State& state, const char* backend) {
   state.counters["reset_fresh_us"] = 1e6 * fresh_s / (static_cast<double>(n) * kFreshResets);
 }
 
+// ---- the default physics step against the seed-like one -----------------------------------------
+
+constexpr int kSeedLikeSubsteps = 4;
+
+void step_cost(benchmark::State& state, const char* backend) {
+  PeglabRollout fine(backend);
+  PeglabRollout coarse(backend, kSeedLikeSubsteps);
+  fine.run();  // warm-up
+  coarse.run();
+  double fine_s = 0.0, coarse_s = 0.0;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    const bool fine_first = n % 2 == 0;  // alternate which goes first
+    for (int pass = 0; pass < 2; ++pass) {
+      const bool on_fine = (pass == 0) == fine_first;
+      const auto t0 = Clock::now();
+      (on_fine ? fine : coarse).run();
+      (on_fine ? fine_s : coarse_s) += seconds(t0, Clock::now());
+    }
+    ++n;
+  }
+  state.counters["ms_per_rollout_default"] = 1e3 * fine_s / static_cast<double>(n);
+  state.counters["ms_per_rollout_seed_step"] = 1e3 * coarse_s / static_cast<double>(n);
+  state.counters["cost_ratio"] = fine_s / coarse_s;
+  state.counters["default_substeps"] = fine.runner.substeps();
+}
+
 // ---- learner updates ----------------------------------------------------------------------------
 
 /// A synthetic batch of the seed's shape: `rollouts` samples of T = 300 steps and n = 2
@@ -327,6 +358,9 @@ void register_all() {
         ->Unit(benchmark::kMillisecond)
         ->MinTime(4.0);
     RegisterBenchmark((std::string("parallel/") + name).c_str(), parallel, name)
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(3.0);
+    RegisterBenchmark((std::string("step_cost/") + name).c_str(), step_cost, name)
         ->Unit(benchmark::kMillisecond)
         ->MinTime(3.0);
     RegisterBenchmark((std::string("reset/") + name).c_str(), reset_cost, name)

@@ -5,7 +5,7 @@ include(doctest)
 add_executable(peglab_unit_tests
   unit/main.cpp unit/params_test.cpp unit/registry_test.cpp unit/random_test.cpp
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
-  unit/learning_problem_test.cpp)
+  unit/learning_problem_test.cpp unit/refine_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
   peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest)
 peglab_configure_target(peglab_unit_tests)
@@ -13,9 +13,11 @@ doctest_discover_tests(peglab_unit_tests)
 
 # The backend conformance suite: written once, run once per built backend; every
 # case appears in ctest as <case>_<backend>.
-add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_test.cpp)
+add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_test.cpp
+  backends/refinement_test.cpp)
 target_link_libraries(peglab_conformance_tests PRIVATE
-  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest)
+  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::experiments
+  doctest::doctest)
 peglab_configure_target(peglab_conformance_tests)
 foreach(engine BOX2D BULLET MUJOCO)
   string(TOLOWER ${engine} name)
@@ -25,6 +27,18 @@ foreach(engine BOX2D BULLET MUJOCO)
       TEST_SUFFIX _${name})
   endif()
 endforeach()
+
+# The engine settings the refinement study chose, one case per setting (engine-specific).
+add_executable(peglab_backend_settings_tests backends/settings_test.cpp)
+target_link_libraries(peglab_backend_settings_tests PRIVATE
+  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest)
+foreach(engine BOX2D BULLET MUJOCO)
+  if(PEGLAB_WITH_${engine})
+    target_compile_definitions(peglab_backend_settings_tests PRIVATE PEGLAB_HAVE_${engine}=1)
+  endif()
+endforeach()
+peglab_configure_target(peglab_backend_settings_tests)
+doctest_discover_tests(peglab_backend_settings_tests)
 
 # The command line's contract: exit statuses, messages, byte-identical CSV.
 add_test(NAME cli_contract

@@ -30,6 +30,9 @@ std::unique_ptr<World> make_world() { return backend().create(); }
 
 }  // namespace
 
+const BackendEntry& conformance::backend_entry() { return backend(); }
+std::unique_ptr<World> conformance::new_world() { return make_world(); }
+
 std::unique_ptr<World> make_world_for_validation() { return make_world(); }
 
 namespace {}  // namespace

@@ -3,9 +3,21 @@
 // Box2D already gives most of peglab's semantics: forces are cleared after each Step,
 // friction combines as sqrt(f1 f2) (b2MixFriction, peglab's rule) and the body angle
 // is the unwrapped sweep angle. What the adapter adds:
-// - each polygon is shrunk by b2_polygonRadius (0.01 m), the skin Box2D keeps around
-//   every polygon, so bodies touch at their defined boxes as on the other engines (the
-//   corners are rounded by 0.01 m); without it two touching boxes stay 0.02 m apart;
+// - corners are sharp, as Bullet's and MuJoCo's boxes: each polygon's radius (the skin Box2D
+//   keeps around it, b2_polygonRadius = 0.01 m unless set) is corner_radius, 0 by default,
+//   and the polygon is shrunk by it, so that bodies touch at their defined boxes with any
+//   radius (without the shrink two touching boxes stay 2 r apart). A face contact's points
+//   then sit at the shrunk polygon's corners, r inside the box's, and corner contacts are
+//   solved on the shrunk polygon; with Box2D's 0.01 that was the residual between engines
+//   after refinement: on the peg task
+//   Box2D and Bullet then ended 0.016 apart at 256 substeps (the edge case of README
+//   "Physics step"), 0.0015 with sharp corners, halving with each halving of dt;
+// - continuous collision (time-of-impact sub-stepping of dynamic-vs-fixed contacts) is off
+//   by default, as Bullet's box-box and MuJoCo have none: from 16 substeps on it changes no
+//   outcome on the peg task's value grid, and at coarser steps it is an engine-specific
+//   cure of the coarse step that the others lack (README "Physics step"). It needs
+//   corner_radius > 0: Box2D's time of impact aims at a separation inside the skin and
+//   misses impacts between sharp polygons, so that combination is refused;
 // - mass and inertia are set exactly with SetMassData rather than derived from density;
 // - sleeping is disabled on every body;
 // - reset() rebuilds the b2World from the stored definitions, because an in-place reset
@@ -28,20 +40,29 @@
 namespace peglab {
 namespace {
 
-const Capabilities kBox2dCapabilities{
-    .reports_penetration = true,
-    .exact_reset = true,
-    .double_precision = false,
-    .contact_skin = 0.0,  // compensated: polygons are shrunk by their skin
-    .position_tolerance = 2.0 * b2_linearSlop,
-    .min_half_extent = 2.0 * b2_polygonRadius,  // what is left after the skin is taken off
-    .contact_model = "sequential impulses, float, polygons shrunk by their 0.01 m skin",
-};
-
 struct Box2dSettings {
   int velocity_iterations = 8;
   int position_iterations = 3;
+  // both chosen by the refinement study (README "Physics step"): Box2D's own defaults
+  // are true and b2_polygonRadius
+  bool continuous_collision = false;
+  double corner_radius = 0.0;
 };
+
+Capabilities box2d_capabilities(const Box2dSettings& s) {
+  return Capabilities{
+      .reports_penetration = true,
+      .exact_reset = true,
+      .double_precision = false,
+      .contact_skin = 0.0,  // compensated: polygons are shrunk by their radius
+      .position_tolerance = 2.0 * b2_linearSlop,
+      // what is left after the radius is taken off must stay a polygon
+      .min_half_extent = std::max(2.0 * s.corner_radius, 2.0 * b2_linearSlop),
+      .contact_model = s.corner_radius > 0.0
+                           ? "sequential impulses, float, polygons shrunk by a rounding radius"
+                           : "sequential impulses, float, sharp polygons",
+  };
+}
 
 void initialise_contact_registry_once() {
   static std::once_flag once;
@@ -61,16 +82,19 @@ void initialise_contact_registry_once() {
 
 class Box2dWorld final : public World {
  public:
-  explicit Box2dWorld(const Box2dSettings& settings) : settings_(settings) { rebuild(); }
+  explicit Box2dWorld(const Box2dSettings& settings)
+      : settings_(settings), capabilities_(box2d_capabilities(settings)) {
+    rebuild();
+  }
 
   BodyId add_body(const BodyDef& def) override {
     validate_body_def(def);
     // the shrunk polygon needs some size left (Box2D asserts on a degenerate one)
-    if (std::min(def.shape.half_width, def.shape.half_height) <
-        kBox2dCapabilities.min_half_extent) {
-      throw InputError("box2d: body '" + def.name + "' needs half extents >= " +
-                       std::to_string(kBox2dCapabilities.min_half_extent) +
-                       " m (Box2D shrinks each polygon by its 0.01 m skin)");
+    if (std::min(def.shape.half_width, def.shape.half_height) < capabilities_.min_half_extent) {
+      throw InputError("box2d: body '" + def.name +
+                       "' needs half extents >= " + std::to_string(capabilities_.min_half_extent) +
+                       " m (each polygon is shrunk by box2d.corner_radius and must stay a "
+                       "polygon)");
     }
     defs_.push_back(def);
     bodies_.push_back(create(def));
@@ -146,7 +170,7 @@ class Box2dWorld final : public World {
 
   void reset() override { rebuild(); }
 
-  const Capabilities& capabilities() const override { return kBox2dCapabilities; }
+  const Capabilities& capabilities() const override { return capabilities_; }
   std::size_t body_count() const override { return defs_.size(); }
 
  private:
@@ -161,11 +185,13 @@ class Box2dWorld final : public World {
     b2Body* body = world_->CreateBody(&bd);
     body->GetUserData().pointer = static_cast<uintptr_t>(bodies_.size());
 
-    // the polygon is shrunk by Box2D's skin (b2_polygonRadius), so that the surface it
-    // collides with is the defined box (corners rounded by 0.01 m), as on the other engines
+    // the polygon is shrunk by the radius Box2D keeps around it, so that the surface it
+    // collides with is the defined box (its corners rounded by that radius)
+    const double r = settings_.corner_radius;
     b2PolygonShape shape;
-    shape.SetAsBox(static_cast<float>(def.shape.half_width - b2_polygonRadius),
-                   static_cast<float>(def.shape.half_height - b2_polygonRadius));
+    shape.SetAsBox(static_cast<float>(def.shape.half_width - r),
+                   static_cast<float>(def.shape.half_height - r));
+    shape.m_radius = static_cast<float>(r);  // SetAsBox leaves b2_polygonRadius
     b2FixtureDef fd;
     fd.shape = &shape;
     fd.density = 1.0f;  // replaced by SetMassData below
@@ -187,6 +213,7 @@ class Box2dWorld final : public World {
     world_ = std::make_unique<b2World>(
         b2Vec2(static_cast<float>(gravity_.x), static_cast<float>(gravity_.y)));
     world_->SetAllowSleeping(false);
+    world_->SetContinuousPhysics(settings_.continuous_collision);
     bodies_.clear();
     for (const BodyDef& def : defs_) bodies_.push_back(create(def));
   }
@@ -200,6 +227,7 @@ class Box2dWorld final : public World {
   }
 
   Box2dSettings settings_;
+  Capabilities capabilities_;
   Vec2 gravity_{};
   std::vector<BodyDef> defs_;
   std::vector<b2Body*> bodies_;
@@ -212,17 +240,35 @@ BackendEntry box2d_backend() {
   BackendEntry e;
   e.name = "box2d";
   e.description = "Box2D 2.4.1: float, sequential impulses, polygons shrunk by the 0.01 m skin";
+  const Box2dSettings d;
   e.settings = {
-      integer_param("velocity_iterations", 8, 1, 1000,
+      integer_param("velocity_iterations", d.velocity_iterations, 1, 1000,
                     "velocity constraint iterations per step (Box2D's recommended 8)"),
-      integer_param("position_iterations", 3, 1, 1000,
+      integer_param("position_iterations", d.position_iterations, 1, 1000,
                     "position correction iterations per step (Box2D's recommended 3)"),
+      bool_param("continuous_collision", d.continuous_collision,
+                 "time-of-impact sub-stepping of dynamic-vs-fixed contacts (Box2D's default is "
+                 "on; Bullet's box-box and MuJoCo have none; needs corner_radius > 0)"),
+      real_param("corner_radius", d.corner_radius, 0.0, 0.05,
+                 "skin radius [m] Box2D keeps around each polygon, taken off the box so its faces "
+                 "stay put; contact points then sit that far inside the corners (0: sharp, as "
+                 "Bullet's and MuJoCo's; Box2D's own is b2_polygonRadius, 0.01)"),
   };
   e.make = [](const ParamSet& values) -> std::unique_ptr<World> {
     initialise_contact_registry_once();
     Box2dSettings s;
     s.velocity_iterations = values.integer("velocity_iterations");
     s.position_iterations = values.integer("position_iterations");
+    s.continuous_collision = values.boolean("continuous_collision");
+    s.corner_radius = values.real("corner_radius");
+    if (s.continuous_collision && !(s.corner_radius > 0.0)) {
+      // Box2D's time of impact aims at a separation inside the skin: measured, a 0.1 m box
+      // at 100 m/s passes through a 0.1 m wall with sharp polygons (tests/backends)
+      throw InputError(
+          "box2d.continuous_collision needs box2d.corner_radius > 0 (Box2D's time-of-impact "
+          "search misses impacts between sharp polygons); e.g. set both "
+          "box2d.continuous_collision=true and box2d.corner_radius=0.01, Box2D's own");
+    }
     return std::make_unique<Box2dWorld>(s);
   };
   return e;

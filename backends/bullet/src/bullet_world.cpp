@@ -42,11 +42,21 @@
 //   for any iteration count; without it the rebound is 4e-4 m/s at 10 iterations and
 //   1e-6 m/s at 20, hence (2) 20 iterations instead of 10; (3) split impulse is used for
 //   every penetration (threshold 0, Bullet's 0.04 m), so that pushing out of an overlap
-//   adds no velocity (Baumgarte would act as a restitution of about erp).
+//   adds no velocity (Baumgarte would act as a restitution of about erp); (4) split impulse's
+//   turn ERP is 1, not Bullet's 0.1, which applies only a tenth of the rotational push-out
+//   (a peg wedged at the slot mouth was then turned out of an overlap ten times slower
+//   than it was moved out: at 4 substeps it slid into the slot where the others jam).
 // - Contacts come from the dispatcher's persistent manifolds. Box-box collision (an exact
 //   separating-axis test, no rounded margin) only creates overlapping points; a point the
-//   manifold keeps after it separated (within 0.02 m, Bullet's breaking threshold, made
-//   absolute rather than scaled by the prism's size) still acts as a speculative contact.
+//   manifold keeps after it separated or slid (within its breaking threshold) still acts as
+//   a speculative contact at the place it was made. The threshold is 1e-4 m per manifold
+//   (Dispatcher below; Bullet's is a process-wide 0.02, scaled by shape size unless the
+//   relative flag is cleared): with 0.02 the points a sliding wedge leaves behind push
+//   from where the contact was, the peg's PD jam converges at order 0.5 to a pose 0.1 m/rad
+//   from Box2D's and MuJoCo's (which agree to 0.006), and PI2 and FD do not learn the seed
+//   problem on Bullet in 300 iterations; with 1e-4 it converges at first order to theirs
+//   and both learn (README "Physics step"). 0 is too small: a resting face contact whose
+//   corner opens by 1e-7 m loses that point each step, and friction fails.
 //   A point counts as touching when it overlapped at the last collision test or carried
 //   normal impulse in the last solve (a resting face contact leaves one corner ~1e-7 m
 //   apart yet loaded). Because the boxes are prisms, each planar contact point comes twice,
@@ -95,7 +105,28 @@ struct BulletSettings {
   double erp = 0.2;
   bool split_impulse = true;
   double split_impulse_threshold = 0.0;
+  double split_impulse_turn_erp = 1.0;  // Bullet's 0.1 applies a tenth of the turn
+  // chosen by the refinement study (Bullet's gContactBreakingThreshold is 0.02): see the top
+  double contact_breaking_threshold = 1e-4;
   double warm_starting = 0.0;
+};
+
+/// Gives every new persistent manifold the world's own breaking threshold: Bullet's is a
+/// process-wide global (gContactBreakingThreshold), which worlds with different settings
+/// on several threads must not share.
+class Dispatcher final : public btCollisionDispatcher {
+ public:
+  Dispatcher(btCollisionConfiguration* configuration, double breaking_threshold)
+      : btCollisionDispatcher(configuration), breaking_threshold_(breaking_threshold) {}
+  btPersistentManifold* getNewManifold(const btCollisionObject* a,
+                                       const btCollisionObject* b) override {
+    btPersistentManifold* m = btCollisionDispatcher::getNewManifold(a, b);
+    m->setContactBreakingThreshold(breaking_threshold_);
+    return m;
+  }
+
+ private:
+  double breaking_threshold_;
 };
 
 /// Half thickness [m] of a body's prism along z. It must exceed any in-plane overlap two
@@ -116,9 +147,9 @@ double wrapped_angle(const btTransform& t) {
 /// and the dispatcher.
 struct Engine {
   Engine(btDefaultCollisionConfiguration& configuration, const BulletSettings& s) {
-    dispatcher = std::make_unique<btCollisionDispatcher>(&configuration);
-    // Bullet's breaking threshold (gContactBreakingThreshold, 0.02 m) as is, rather than
-    // scaled by each shape's bounding radius, which the z thickness would inflate.
+    dispatcher = std::make_unique<Dispatcher>(&configuration, s.contact_breaking_threshold);
+    // the breaking threshold as set, rather than scaled by each shape's bounding radius,
+    // which the z thickness would inflate
     dispatcher->setDispatcherFlags(
         dispatcher->getDispatcherFlags() &
         ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
@@ -132,10 +163,12 @@ struct Engine {
     info.m_erp2 = s.erp;  // contacts
     info.m_splitImpulse = s.split_impulse ? 1 : 0;
     info.m_splitImpulsePenetrationThreshold = -s.split_impulse_threshold;
+    // the share of split impulse's rotational push-out applied (its linear part is whole)
+    info.m_splitImpulseTurnErp = s.split_impulse_turn_erp;
     info.m_warmstartingFactor = s.warm_starting;
   }
 
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<Dispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -386,19 +419,28 @@ BackendEntry bullet_backend() {
   BackendEntry e;
   e.name = "bullet";
   e.description = "Bullet 3.24: double, sequential impulses, bodies constrained to the plane";
+  const BulletSettings d;
   e.settings = {
-      integer_param("solver_iterations", 20, 1, 1000,
+      integer_param("solver_iterations", d.solver_iterations, 1, 1000,
                     "contact solver iterations per step [1] (Bullet's 10 leaves 4e-4 m/s "
                     "rebound after a 2 m/s impact, 20 leaves 1e-6)"),
-      real_param("erp", 0.2, 0.0, 1.0,
+      real_param("erp", d.erp, 0.0, 1.0,
                  "fraction of a contact's penetration removed per step [1] (Bullet's 0.2)"),
-      bool_param("split_impulse", true,
+      bool_param("split_impulse", d.split_impulse,
                  "remove penetration with a position-only impulse that adds no velocity "
                  "(else Baumgarte, which pushes bodies apart with speed) [bool]"),
-      real_param("split_impulse_threshold", 0.0, 0.0, 1.0,
+      real_param("split_impulse_threshold", d.split_impulse_threshold, 0.0, 1.0,
                  "penetration [m] beyond which split impulse is used, Baumgarte below "
                  "(Bullet's 0.04; 0: always split)"),
-      real_param("warm_starting", 0.0, 0.0, 1.0,
+      real_param("split_impulse_turn_erp", d.split_impulse_turn_erp, 0.0, 1.0,
+                 "share of split impulse's rotational push-out applied per step [1] (Bullet's "
+                 "0.1 turns a body out of an overlap ten times slower than it moves it out)"),
+      real_param("contact_breaking_threshold", d.contact_breaking_threshold, 0.0, 1.0,
+                 "a manifold point is dropped once its bodies separate (or slide) this far [m]; "
+                 "until then it acts as a speculative contact whose lever arm lags the true "
+                 "contact (Bullet's 0.02 moves the peg's PD jam 0.1 from Box2D's and MuJoCo's at "
+                 "every step; 0 drops resting contacts that open by 1e-7 m)"),
+      real_param("warm_starting", d.warm_starting, 0.0, 1.0,
                  "fraction of last step's contact impulse the solver starts from [1] "
                  "(Bullet's 0.85 leaves spurious friction after impacts)"),
   };
@@ -408,6 +450,8 @@ BackendEntry bullet_backend() {
     s.erp = values.real("erp");
     s.split_impulse = values.boolean("split_impulse");
     s.split_impulse_threshold = values.real("split_impulse_threshold");
+    s.split_impulse_turn_erp = values.real("split_impulse_turn_erp");
+    s.contact_breaking_threshold = values.real("contact_breaking_threshold");
     s.warm_starting = values.real("warm_starting");
     return std::make_unique<BulletWorld>(s);
   };

@@ -31,13 +31,19 @@
 // - Restitution. MuJoCo contacts have no restitution coefficient (the bounce follows
 //   from solref), so a BodyDef with restitution > 0 is an InputError here.
 // - Contact softness. solref (timeconst, dampratio) and solimp (dmin, dmax, width) are
-//   set per pair from the settings. MuJoCo needs timeconst >= 2 dt (else it stiffens the
-//   contact silently): step(dt) with 2 dt > timeconst is an InputError. The default
-//   timeconst 0 means 2 dt of the step in use, written into every pair whenever the step
-//   size changes: on the peg task (dt 5 ms, the peg hitting the wall edge at ~12 m/s)
-//   the deepest penetration is 7 mm at 2 dt, 37 mm at 4 dt and 99 mm at 0.04 s, against
-//   Box2D's 5 mm and the slot's 50 mm clearance, so the stiffest allowed contact is the
-//   comparable one. MuJoCo 2.2.2's
+//   set per pair from the settings. The time constant is
+//   max(timeconst, timeconst_steps dt), written into every pair whenever the step size
+//   changes: a fixed compliance where the step allows it, never below the 2 dt MuJoCo
+//   needs (MuJoCo would raise it silently). The default, timeconst 0.00125 s with
+//   timeconst_steps 2, is the stiffest contact MuJoCo allows at the peg task's default
+//   step (32 substeps), held fixed for finer steps so that refining dt converges to one
+//   model (README "Physics step": MuJoCo's success set then settles from 32 substeps on,
+//   where with 2 dt at every step it keeps stiffening towards the rigid engines' and
+//   converges no faster than they do); coarser steps than 2 dt allows get 2 dt (4
+//   substeps: 0.01 s, the seed-like step's old default). timeconst 0 ties the contact to
+//   the step throughout. The stiffest allowed contact is the comparable one: on the peg
+//   task at dt 5 ms the deepest penetration is 7 mm at 2 dt, 37 mm at 4 dt and 99 mm at
+//   0.04 s, against the slot's 50 mm clearance. MuJoCo 2.2.2's
 //   box-box gives the solver half the depth of face contacts (the bug fixed in MuJoCo
 //   3.3.8; measured: 99.9% of planar box-box contacts), which halves the stiffness and
 //   overdamps every contact; with depth_fix (default) the pairs get MuJoCo's "direct"
@@ -106,6 +112,7 @@ const Capabilities kMujocoCapabilities{
     .double_precision = true,
     .contact_skin = 0.0,
     .position_tolerance = 1e-4,  // resting sink 3.3e-6 m per N/kg of push: see the top
+    .rigid_sliding = false,      // see "Soft-contact artefacts" at the top
     .contact_model =
         "soft contacts (solref/solimp), convex solver, double; explicit pairs "
         "with sqrt(f1 f2) friction; no skin, sinks ~3e-6 m per N/kg",
@@ -115,7 +122,9 @@ const Capabilities kMujocoCapabilities{
 constexpr double kProvisionalDt = 0.01;
 
 struct MujocoSettings {
-  double timeconst = 0.0;  // 0: 2 dt, chosen at each step size
+  // the time constant is max(timeconst, timeconst_steps dt): see "Contact softness"
+  double timeconst = 0.00125;
+  double timeconst_steps = 2.0;  // MuJoCo's least
   double dampratio = 1.5;
   double solimp_dmin = 0.9;
   double solimp_dmax = 0.95;
@@ -303,9 +312,10 @@ class MujocoWorld final : public World {
     if (id.index >= defs_.size()) throw RunError("mujoco: no body with this id");
   }
 
-  /// The contact time constant for physics step dt: the setting, or 2 dt when it is 0.
+  /// The contact time constant for physics step dt: the fixed setting where the step
+  /// allows it, else timeconst_steps dt (>= 2 dt, MuJoCo's least).
   double timeconst_for(double dt) const {
-    return settings_.timeconst > 0.0 ? settings_.timeconst : 2.0 * dt;
+    return std::max(settings_.timeconst, settings_.timeconst_steps * dt);
   }
 
   /// solref of every pair for time constant tc (see mjcf() for the depth_fix form).
@@ -325,15 +335,6 @@ class MujocoWorld final : public World {
       throw InputError("mujoco: step dt must be finite and > 0");
     }
     const double tc = timeconst_for(dt);
-    if (2.0 * dt > tc) {
-      std::ostringstream msg;
-      msg.imbue(std::locale::classic());
-      msg << "mujoco: step dt = " << dt << " s is too large for the contact time constant "
-          << "mujoco.timeconst = " << tc
-          << " s (MuJoCo needs timeconst >= 2 dt): lower dt to at most " << tc / 2.0
-          << " s, raise mujoco.timeconst to at least " << 2.0 * dt << " s, or set it to 0 (2 dt)";
-      throw InputError(msg.str());
-    }
     model_->opt.timestep = dt;
     // the contact softness follows the step: rewrite every pair's solref
     double solref[2];
@@ -604,12 +605,16 @@ BackendEntry mujoco_backend() {
   BackendEntry e;
   e.name = "mujoco";
   e.description = "MuJoCo 2.2.2: double, soft contacts, slide-x/slide-y/hinge-z joints";
+  const MujocoSettings d;
   e.settings = {
-      real_param("timeconst", 0.0, 0.0, 10.0,
-                 "contact solref[0]: soft-contact time constant [s], >= 2 dt; 0 (default) = 2 dt "
-                 "of the step in use, the stiffest MuJoCo allows (peg task: 7 mm deepest "
-                 "penetration, 37 mm at 4 dt)"),
-      real_param("dampratio", 1.5, 0.01, 100.0,
+      real_param("timeconst", d.timeconst, 0.0, 10.0,
+                 "contact solref[0]: the soft-contact time constant is max(timeconst, "
+                 "timeconst_steps x dt) [s]: fixed where the step allows, so refining dt "
+                 "converges to one model (0.00125 = 2 dt at the peg task's default step); 0: "
+                 "tied to the step, a model that stiffens towards rigid as dt -> 0"),
+      real_param("timeconst_steps", d.timeconst_steps, 2.0, 1000.0,
+                 "least time constant in physics steps [1] (2, the stiffest MuJoCo allows)"),
+      real_param("dampratio", d.dampratio, 0.01, 100.0,
                  "contact solref[1]: damping ratio (1 = critical); 1.5 rebounds 6-8% of an "
                  "impact speed (1: 12-15%), sink grows with its square"),
       real_param("solimp_dmin", 0.9, 1e-4, 0.9999,
@@ -645,6 +650,7 @@ BackendEntry mujoco_backend() {
   e.make = [](const ParamSet& values) -> std::unique_ptr<World> {
     MujocoSettings s;
     s.timeconst = values.real("timeconst");
+    s.timeconst_steps = values.real("timeconst_steps");
     s.dampratio = values.real("dampratio");
     s.solimp_dmin = values.real("solimp_dmin");
     s.solimp_dmax = values.real("solimp_dmax");

@@ -1,9 +1,10 @@
 // The raw Box2D loop: what the box2d adapter (backends/box2d/src/box2d_world.cpp) and
 // RolloutRunner do for the peg scene, with nothing in between. Same bodies in the same
-// order (left wall, right wall, floor, peg; tasks/peg_insertion defaults), exact mass and
-// inertia via SetMassData, sleeping off, a new b2World per episode (the adapter's reset),
-// 8 velocity and 3 position iterations, and the PD wrench (K = 1, D = 0.5 towards
-// (0, -9, -pi/2)) computed once per control step and applied before each of the 4 steps.
+// order (left wall, right wall, floor, peg; tasks/peg_insertion defaults) as sharp
+// polygons (corner radius 0), exact mass and inertia via SetMassData, sleeping and
+// continuous collision off, a new b2World per episode (the adapter's reset), 8 velocity
+// and 3 position iterations, and the PD wrench (K = 1, D = 0.5 towards (0, -9, -pi/2))
+// computed once per control step and applied before each of the substeps.
 #include <box2d/box2d.h>
 
 #include <chrono>
@@ -19,7 +20,7 @@ constexpr double kFriction = 0.3, kRestitution = 0.0;
 constexpr double kSlotWidth = 1.1, kSlotDepth = 3.0, kSlotFloorY = -11.0, kWallWidth = 5.0;
 constexpr double kStartX = 0.0, kStartY = 4.0, kStartTheta = 0.0;
 constexpr double kGoal[3] = {0.0, -9.0, -1.5707963267948966};
-constexpr int kHorizon = 300, kSubsteps = 4;
+constexpr int kHorizon = 300;
 constexpr double kControlPeriod = 0.02;
 // the seed's PD gains (PdPolicy) and the adapter's default iterations
 constexpr double kStiffness = 1.0, kDamping = 0.5;
@@ -34,9 +35,9 @@ b2Body* add_box(b2World& world, bool dynamic, double hw, double hh, double x, do
   bd.allowSleep = false;
   b2Body* body = world.CreateBody(&bd);
   b2PolygonShape shape;
-  // shrunk by the skin, as the adapter does, so the surfaces are the defined boxes
-  shape.SetAsBox(static_cast<float>(hw - b2_polygonRadius),
-                 static_cast<float>(hh - b2_polygonRadius));
+  // sharp, as the adapter's default corner_radius 0
+  shape.SetAsBox(static_cast<float>(hw), static_cast<float>(hh));
+  shape.m_radius = 0.0f;
   b2FixtureDef fd;
   fd.shape = &shape;
   fd.density = 1.0f;
@@ -57,9 +58,11 @@ b2Body* add_box(b2World& world, bool dynamic, double hw, double hh, double x, do
 }  // namespace
 
 struct RawPegBox2d::Impl {
+  int substeps = 32;
   void episode(double* final_state) {
     b2World world(b2Vec2(0.0f, 0.0f));
     world.SetAllowSleeping(false);
+    world.SetContinuousPhysics(false);
     const double half_slot = 0.5 * kSlotWidth;
     for (double side : {-1.0, 1.0}) {
       add_box(world, false, 0.5 * kWallWidth, 0.5 * kSlotDepth,
@@ -69,7 +72,7 @@ struct RawPegBox2d::Impl {
     b2Body* peg =
         add_box(world, true, 0.5 * kPegLength, 0.5 * kPegWidth, kStartX, kStartY, kStartTheta);
 
-    const float dt = static_cast<float>(kControlPeriod / kSubsteps);
+    const float dt = static_cast<float>(kControlPeriod / substeps);
     double s[6] = {};
     for (int t = 0; t < kHorizon; ++t) {
       const b2Vec2 p = peg->GetPosition();
@@ -80,7 +83,7 @@ struct RawPegBox2d::Impl {
       for (int d = 0; d < 3; ++d) a[d] = -kStiffness * (s[d] - kGoal[d]) - kDamping * s[d + 3];
       const b2Vec2 force(static_cast<float>(a[0]), static_cast<float>(a[1]));
       const float torque = static_cast<float>(a[2]);
-      for (int k = 0; k < kSubsteps; ++k) {
+      for (int k = 0; k < substeps; ++k) {
         peg->ApplyForceToCenter(force, true);  // Box2D clears forces after each Step
         peg->ApplyTorque(torque, true);
         world.Step(dt, kVelocityIterations, kPositionIterations);
@@ -95,7 +98,9 @@ struct RawPegBox2d::Impl {
   }
 };
 
-RawPegBox2d::RawPegBox2d() : impl_(std::make_unique<Impl>()) {}
+RawPegBox2d::RawPegBox2d(int substeps) : impl_(std::make_unique<Impl>()) {
+  impl_->substeps = substeps;
+}
 RawPegBox2d::~RawPegBox2d() = default;
 
 double RawPegBox2d::run(int episodes, double* final_state) {

@@ -4,11 +4,12 @@
 // half thickness hw + hh, exact mass and inertia, friction sqrt(f) per body (Bullet's
 // product then gives sqrt(f1 f2)), linear factor (1, 1, 0), angular factor (0, 0, 1), no
 // gyroscopic term, no deactivation; 256-entry pools in a collision configuration kept
-// across episodes, absolute contact breaking threshold, 20 iterations, erp 0.2, split
-// impulse for every penetration, no warm starting; everything else rebuilt per episode
+// across episodes, a contact breaking threshold of 1e-4 m on every manifold, 20 iterations, erp
+// 0.2, split impulse for every penetration with its whole turn (turn erp 1), no warm starting;
+// everything else rebuilt per episode
 // (the adapter's reset); stepSimulation(dt, 0); the PD wrench (K = 1, D = 0.5 towards
 // (0, -9, -pi/2)) computed once per control step from the heading atan2(R10, R00) and
-// applied before each of the 4 steps.
+// applied before each of the substeps.
 #include <btBulletDynamicsCommon.h>
 
 #include <array>
@@ -30,17 +31,29 @@ constexpr double kFriction = 0.3, kRestitution = 0.0;
 constexpr double kSlotWidth = 1.1, kSlotDepth = 3.0, kSlotFloorY = -11.0, kWallWidth = 5.0;
 constexpr double kStartX = 0.0, kStartY = 4.0, kStartTheta = 0.0;
 constexpr double kGoal[3] = {0.0, -9.0, -1.5707963267948966};
-constexpr int kHorizon = 300, kSubsteps = 4;
+constexpr int kHorizon = 300;
 constexpr double kControlPeriod = 0.02;
 constexpr double kStiffness = 1.0, kDamping = 0.5;
 // the adapter's defaults
 constexpr int kPoolSize = 256;
 constexpr int kSolverIterations = 20;
-constexpr double kErp = 0.2;
+constexpr double kErp = 0.2, kTurnErp = 1.0;
 
 struct Box {
   bool dynamic;
   double hw, hh, x, y, theta;
+};
+
+// the adapter's contact_breaking_threshold, 1e-4 m
+class Dispatcher final : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  btPersistentManifold* getNewManifold(const btCollisionObject* a,
+                                       const btCollisionObject* b) override {
+    btPersistentManifold* m = btCollisionDispatcher::getNewManifold(a, b);
+    m->setContactBreakingThreshold(1e-4);
+    return m;
+  }
 };
 
 }  // namespace
@@ -69,7 +82,7 @@ struct RawPegBullet::Impl {
   void episode(double* final_state) {
     // declared in this order so that the world goes first (removing the bodies), then the
     // bodies, solver, broadphase and dispatcher (the adapter's Engine)
-    btCollisionDispatcher dispatcher(configuration.get());
+    Dispatcher dispatcher(configuration.get());
     dispatcher.setDispatcherFlags(
         dispatcher.getDispatcherFlags() &
         ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
@@ -81,6 +94,7 @@ struct RawPegBullet::Impl {
     info.m_numIterations = kSolverIterations;
     info.m_erp = kErp;
     info.m_erp2 = kErp;
+    info.m_splitImpulseTurnErp = kTurnErp;
     info.m_splitImpulse = 1;
     info.m_splitImpulsePenetrationThreshold = -0.0;
     info.m_warmstartingFactor = 0.0;
@@ -135,7 +149,7 @@ struct RawPegBullet::Impl {
       return kStartTheta + (w - wrapped0) + 2.0 * std::numbers::pi * turns;
     };
 
-    const double dt = kControlPeriod / kSubsteps;
+    const double dt = kControlPeriod / substeps;
     double s[6] = {};
     auto observe = [&] {
       const btVector3& p = peg.getWorldTransform().getOrigin();
@@ -148,7 +162,7 @@ struct RawPegBullet::Impl {
       double a[3];
       for (int d = 0; d < 3; ++d) a[d] = -kStiffness * (s[d] - kGoal[d]) - kDamping * s[d + 3];
       const btVector3 force(a[0], a[1], 0.0), torque(0.0, 0.0, a[2]);
-      for (int k = 0; k < kSubsteps; ++k) {
+      for (int k = 0; k < substeps; ++k) {
         peg.applyCentralForce(force);  // stepSimulation clears forces at its end
         peg.applyTorque(torque);
         world.stepSimulation(dt, 0);
@@ -160,12 +174,15 @@ struct RawPegBullet::Impl {
     }
   }
 
+  int substeps = 32;
   std::unique_ptr<btDefaultCollisionConfiguration> configuration;
   std::array<Box, 4> boxes{};
   std::array<std::unique_ptr<btBoxShape>, 4> shapes;
 };
 
-RawPegBullet::RawPegBullet() : impl_(std::make_unique<Impl>()) {}
+RawPegBullet::RawPegBullet(int substeps) : impl_(std::make_unique<Impl>()) {
+  impl_->substeps = substeps;
+}
 RawPegBullet::~RawPegBullet() = default;
 
 double RawPegBullet::run(int episodes, double* final_state) {

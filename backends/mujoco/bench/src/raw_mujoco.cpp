@@ -4,11 +4,11 @@
 // explicit inertial; 2 max(hw, hh) thick boxes; default collisions off and one <pair> per
 // peg-vs-fixed geom with friction sqrt(f1 f2), condim 3; Newton, 100 iterations, tolerance
 // 1e-8, Euler, pyramidal cone; njmax 128, nconmax 32), loaded through an in-memory mjVFS;
-// then, as the adapter's first step does, timestep dt = 5 ms and every pair's solref set to
-// the "direct" (-2 / (tc^2 dr^2), -2 / tc) with tc = 2 dt, dr = 1.5 (its depth_fix; solimp
-// width halved in the MJCF). Per episode mj_resetData and the initial qpos; the PD
-// wrench (K = 1, D = 0.5 towards (0, -9, -pi/2)) is computed once per control step and
-// written to qfrc_applied, which holds over the 4 mj_step calls.
+// then, as the adapter's first step does, the timestep dt and every pair's solref set to
+// the "direct" (-2 / (tc^2 dr^2), -2 / tc) with tc = max(0.00125 s, 2 dt), dr = 1.5 (its
+// depth_fix; solimp width halved in the MJCF). Per episode mj_resetData and the initial
+// qpos; the PD wrench (K = 1, D = 0.5 towards (0, -9, -pi/2)) is computed once per control
+// step and written to qfrc_applied, which holds over the control step's mj_step calls.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -32,12 +32,14 @@ constexpr double kFriction = 0.3;
 constexpr double kSlotWidth = 1.1, kSlotDepth = 3.0, kSlotFloorY = -11.0, kWallWidth = 5.0;
 constexpr double kStartX = 0.0, kStartY = 4.0, kStartTheta = 0.0;
 constexpr double kGoal[3] = {0.0, -9.0, -1.5707963267948966};
-constexpr int kHorizon = 300, kSubsteps = 4;
+constexpr int kHorizon = 300;
 constexpr double kControlPeriod = 0.02;
 constexpr double kStiffness = 1.0, kDamping = 0.5;
 // the adapter's defaults
 constexpr double kDampratio = 1.5, kSolimpDmin = 0.9, kSolimpDmax = 0.95, kSolimpWidth = 0.001;
 constexpr double kProvisionalDt = 0.01;
+constexpr double kTimeconst = 0.00125;  // the adapter's default fixed time constant [s]
+double timeconst_for(double dt) { return std::max(kTimeconst, 2.0 * dt); }
 constexpr const char* kModelFile = "raw_peg.xml";
 
 void solref_for(double tc, double out[2]) {
@@ -90,7 +92,7 @@ std::string peg_mjcf() {
     << "  </worldbody>\n"
     << "  <contact>\n";
   double solref[2];
-  solref_for(2.0 * kProvisionalDt, solref);
+  solref_for(timeconst_for(kProvisionalDt), solref);
   const double mu = std::sqrt(kFriction * kFriction);
   for (int other = 0; other < 3; ++other) {
     x << "    <pair geom1=\"g3\" geom2=\"g" << other << "\" condim=\"3\" friction=\"" << mu << ' '
@@ -106,7 +108,7 @@ std::string peg_mjcf() {
 }  // namespace
 
 struct RawPegMujoco::Impl {
-  Impl() {
+  explicit Impl(int substeps_) : substeps(substeps_) {
     const std::string xml = peg_mjcf();
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
@@ -120,10 +122,10 @@ struct RawPegMujoco::Impl {
     mj_deleteVFS(vfs.get());
     if (model == nullptr) throw std::runtime_error(std::string("raw mujoco: ") + error);
     data = mj_makeData(model);
-    const double dt = kControlPeriod / kSubsteps;
+    const double dt = kControlPeriod / substeps;
     model->opt.timestep = dt;
     double solref[2];
-    solref_for(2.0 * dt, solref);
+    solref_for(timeconst_for(dt), solref);
     for (int i = 0; i < model->npair; ++i) {
       model->pair_solref[i * mjNREF] = solref[0];
       model->pair_solref[i * mjNREF + 1] = solref[1];
@@ -155,10 +157,10 @@ struct RawPegMujoco::Impl {
     for (int t = 0; t < kHorizon; ++t) {
       observe();
       for (int d = 0; d < 3; ++d) {
-        // MuJoCo never clears qfrc_applied: it holds for the control step's 4 steps
+        // MuJoCo never clears qfrc_applied: it holds for the control step's steps
         data->qfrc_applied[qvel[d]] = -kStiffness * (s[d] - kGoal[d]) - kDamping * s[d + 3];
       }
-      for (int k = 0; k < kSubsteps; ++k) mj_step(model, data);
+      for (int k = 0; k < substeps; ++k) mj_step(model, data);
     }
     if (final_state != nullptr) {
       observe();
@@ -166,13 +168,14 @@ struct RawPegMujoco::Impl {
     }
   }
 
+  int substeps = 32;
   mjModel* model = nullptr;
   mjData* data = nullptr;
   int qpos[3] = {};
   int qvel[3] = {};
 };
 
-RawPegMujoco::RawPegMujoco() : impl_(std::make_unique<Impl>()) {}
+RawPegMujoco::RawPegMujoco(int substeps) : impl_(std::make_unique<Impl>(substeps)) {}
 RawPegMujoco::~RawPegMujoco() = default;
 
 double RawPegMujoco::run(int episodes, double* final_state) {

@@ -10,13 +10,15 @@ namespace peglab::bench {
 
 class RawPegBox2d {
  public:
-  RawPegBox2d();
+  /// substeps: physics steps per control step (the peg task's default 32; 4 is the
+  /// seed-like coarse step).
+  explicit RawPegBox2d(int substeps = 32);
   ~RawPegBox2d();
   RawPegBox2d(const RawPegBox2d&) = delete;
   RawPegBox2d& operator=(const RawPegBox2d&) = delete;
 
   /// Runs `episodes` episodes (each builds the scene afresh, as the adapter's reset does,
-  /// then 300 control steps of 4 physics steps). Returns the wall time [s]. If final_state
+  /// then 300 control steps of `substeps` physics steps). Returns the wall time [s]. If final_state
   /// is not null, writes the last episode's final [x, y, theta, vx, vy, omega] to it.
   double run(int episodes, double* final_state = nullptr);
 

@@ -10,13 +10,15 @@ namespace peglab::bench {
 
 class RawPegBullet {
  public:
-  RawPegBullet();
+  /// substeps: physics steps per control step (the peg task's default 32; 4 is the
+  /// seed-like coarse step).
+  explicit RawPegBullet(int substeps = 32);
   ~RawPegBullet();
   RawPegBullet(const RawPegBullet&) = delete;
   RawPegBullet& operator=(const RawPegBullet&) = delete;
 
   /// Runs `episodes` episodes (each rebuilds dispatcher, broadphase, solver, world and
-  /// bodies, as the adapter's reset does, then 300 control steps of 4 physics steps).
+  /// bodies, as the adapter's reset does, then 300 control steps of `substeps` physics steps).
   /// Returns the wall time [s]. If final_state is not null, writes the last episode's final
   /// [x, y, theta, vx, vy, omega] to it.
   double run(int episodes, double* final_state = nullptr);

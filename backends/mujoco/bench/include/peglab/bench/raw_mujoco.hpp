@@ -11,7 +11,9 @@ namespace peglab::bench {
 class RawPegMujoco {
  public:
   /// Compiles the model (once; not part of any run()).
-  RawPegMujoco();
+  /// substeps: physics steps per control step (the peg task's default 32; 4 is the
+  /// seed-like coarse step).
+  explicit RawPegMujoco(int substeps = 32);
   ~RawPegMujoco();
   RawPegMujoco(const RawPegMujoco&) = delete;
   RawPegMujoco& operator=(const RawPegMujoco&) = delete;
