@@ -6,8 +6,10 @@
 Reads whichever of these exist in --csv (see experiments/plots/README.md for the schemas):
     filmstrip.csv + geometry.csv  -> fig1_filmstrip.png
     landscape.csv + arrows.csv    -> fig2_fd.png, fig3_reinforce.png, fig4_pi2.png
+      (+ probes.csv: indeterminate points marked)
     learning_iterations.csv       -> fig5_<group>.png for each learning group
-    transfer.csv                  -> transfer.png
+    transfer.csv                  -> transfer.png (and transfer_reference.png)
+    refinement.csv                -> refinement.png
 A figure whose CSV is missing or empty is skipped with one line saying so. Every PNG
 written is printed as its path. Exit status: 0 on success, 1 if a CSV is malformed (the
 message names file, line and column; the other figures are still drawn), 2 on bad usage.
@@ -150,6 +152,22 @@ def read_csv(path, numeric=(), boolean=(), text=(), optional=()):
                     raise CsvError(f"{path}:{line_no}: column {c}: bad value {raw!r}") from None
             rows.append(row)
     return rows or None
+
+
+def header_of(path):
+    """The column names of a CSV, or [] when it is missing or empty."""
+    if not os.path.isfile(path) or os.path.getsize(path) == 0:
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        return [h.strip() for h in next(csv.reader(f), [])]
+
+
+def of_role(rows, role):
+    """The rows of one step role ("production": the experiment's own physics step,
+    "reference": the refinement study's finer one); all rows of a CSV without roles."""
+    if rows is None or not rows or "role" not in rows[0]:
+        return rows
+    return [r for r in rows if r["role"] == role] or None
 
 
 def ordered(names, order):
@@ -350,12 +368,13 @@ def landscape_scale(costs):
     return (lambda z: z), Normalize(lo, hi if hi > lo else lo + 1), "noise-free cost (eq. 16-17)"
 
 
-def read_landscapes(csv_dir):
-    """landscape.csv as {engine: (θ_y centres, θ_θ centres, cost[θ_θ, θ_y], success mask)};
-    None if missing. Non-finite costs (diverged rollouts) become nan."""
-    rows = read_csv(os.path.join(csv_dir, "landscape.csv"),
-                    numeric=("theta_y", "theta_theta", "cost"), boolean=("success",),
-                    text=("backend",))
+def read_landscapes(csv_dir, role="production"):
+    """landscape.csv as {engine: (θ_y centres, θ_θ centres, cost[θ_θ, θ_y], success mask)}
+    at one step role; None if missing. Non-finite costs (diverged rollouts) become nan."""
+    path = os.path.join(csv_dir, "landscape.csv")
+    roles = ("role",) if "role" in header_of(path) else ()
+    rows = of_role(read_csv(path, numeric=("theta_y", "theta_theta", "cost"),
+                            boolean=("success",), text=("backend",) + roles), role)
     if rows is None:
         return None
     grids = {}
@@ -367,6 +386,31 @@ def read_landscapes(csv_dir):
         cost[~np.isfinite(cost)] = np.nan
         grids[e] = (xu, yu, cost, ok == 1.0)
     return grids
+
+
+def refinement_marks(csv_dir, grids):
+    """({engine: (xs, ys)} of the points whose outcome at the reference step differs from
+    the drawn (experiment-step) one, {engine: (xs, ys)} of the indeterminate points in
+    probes.csv); empty without a refinement study."""
+    changed, indeterminate = {}, {}
+    reference = read_landscapes(csv_dir, "reference") if "role" in header_of(
+        os.path.join(csv_dir, "landscape.csv")) else None
+    for engine, (xu, yu, _, ok) in grids.items():
+        if not reference or engine not in reference:
+            continue
+        rx, ry, _, rok = reference[engine]
+        if len(rx) != len(xu) or len(ry) != len(yu):
+            continue
+        j, i = np.nonzero(rok != ok)
+        changed[engine] = (list(xu[i]), list(yu[j]))
+    probes = read_csv(os.path.join(csv_dir, "probes.csv"), numeric=("theta_y", "theta_theta"),
+                      boolean=("indeterminate",), text=("backend",))
+    for p in probes or []:
+        if p["indeterminate"]:
+            xs, ys = indeterminate.setdefault(p["backend"], ([], []))
+            xs.append(p["theta_y"])
+            ys.append(p["theta_theta"])
+    return changed, indeterminate
 
 
 def fig_value_arrows(csv_dir, figures_dir, learner, number, what):
@@ -385,6 +429,7 @@ def fig_value_arrows(csv_dir, figures_dir, learner, number, what):
         print(f"note: {name}: no {learner} rows in arrows.csv (or no arrows.csv); drawing the "
               "value function without arrows")
     grids = grids or {}
+    changed, indeterminate = refinement_marks(csv_dir, grids)
     engines = ordered(list(grids) + [a["backend"] for a in arrows], ENGINE_ORDER)
     transform, norm, bar_label = landscape_scale([g[2] for g in grids.values()])
 
@@ -438,6 +483,18 @@ def fig_value_arrows(csv_dir, figures_dir, learner, number, what):
                 # + 0.0 turns a -0 grid coordinate into 0
                 subtitle = (f"minimum {np.nanmin(cost):.3g} at "
                             f"({xu[i] + 0.0:.3g}, {yu[j] + 0.0:.3g})")
+        if engine in changed:
+            # the outcome at the reference step differs from the one drawn
+            cx, cy = changed[engine]
+            if cx:
+                ax.plot(cx, cy, "o", markerfacecolor="none", markeredgecolor="orange",
+                        markersize=7, markeredgewidth=1.2, zorder=5.5)
+                seen.add("changed")
+        if engine in indeterminate:
+            ix, iy = indeterminate[engine]
+            if ix:
+                ax.plot(ix, iy, "x", color="magenta", markersize=8, markeredgewidth=2, zorder=6)
+                seen.add("indeterminate")
         mine = [a for a in arrows if a["backend"] == engine]
         if mine:
             seen |= draw_arrows(ax, mine, sx, sy, cell_in=ax_w * sx / (xhi - xlo))
@@ -470,6 +527,14 @@ def fig_value_arrows(csv_dir, figures_dir, learner, number, what):
     if "nan" in seen:
         legend.append(Rectangle((0, 0), 1, 1, facecolor=BAD_COLOUR,
                                 label="no finite cost"))
+    if "changed" in seen:
+        legend.append(Line2D([], [], marker="o", linestyle="", markerfacecolor="none",
+                             markeredgecolor="orange", markersize=7, markeredgewidth=1.2,
+                             label="outcome differs at the finer reference step"))
+    if "indeterminate" in seen:
+        legend.append(Line2D([], [], marker="x", linestyle="", color="magenta", markersize=8,
+                             markeredgewidth=2,
+                             label="indeterminate: tiny start perturbations change the outcome"))
     fig.legend(handles=legend, loc="lower center", ncol=min(len(legend), 3), frameon=False,
                bbox_to_anchor=(0.5, 0.0))
     return save(fig, figures_dir, name)
@@ -659,14 +724,17 @@ def fig_learning(csv_dir, figures_dir, group, name):
 # ---------------------------------------------------------------------------------------
 
 
-def fig_transfer(csv_dir, figures_dir):
+def fig_transfer(csv_dir, figures_dir, role="production"):
     """Transfer: for each (learning group, learner), the success rate of the policies
     learned on a source engine (rows) when evaluated noise-free on a target engine
-    (columns)."""
-    rows = read_csv(os.path.join(csv_dir, "transfer.csv"), boolean=("success",),
-                    text=("group", "source_backend", "target_backend", "policy", "learner"))
+    (columns), at the group's own physics step or at the refinement's reference step."""
+    path = os.path.join(csv_dir, "transfer.csv")
+    roles = ("role",) if "role" in header_of(path) else ()
+    rows = of_role(read_csv(path, boolean=("success",),
+                            text=("group", "source_backend", "target_backend", "policy",
+                                  "learner") + roles), role)
     if rows is None:
-        raise Skip("transfer.csv missing or empty")
+        raise Skip(f"transfer.csv missing or without {role} rows")
     groups = []
     for r in rows:
         if r["group"] not in groups:
@@ -706,9 +774,63 @@ def fig_transfer(csv_dir, figures_dir):
         ax.set_title(f"{group}: {LEARNER_LABEL.get(learner, learner)}")
     fig.colorbar(image, ax=panels[:len(combos)], shrink=0.8).set_label(
         "success rate (noise-free)")
+    at = ("at the learning step" if role == "production"
+          else "at the refinement's finer reference step")
     fig.suptitle("Transfer: policies learned on one engine, evaluated without noise on "
-                 "another\n(cell text: successes / policies evaluated)")
-    return save(fig, figures_dir, "transfer.png")
+                 f"another {at}\n(cell text: successes / policies evaluated)")
+    return save(fig, figures_dir, "transfer.png" if role == "production"
+                else "transfer_reference.png")
+
+
+def fig_refinement(csv_dir, figures_dir):
+    """Refinement: per refined point, each engine's deviation from its own finest run
+    against the physics step (log-log), with a first-order slope for comparison; a hollow
+    marker is a step whose outcome differs from the finest one."""
+    rows = read_csv(os.path.join(csv_dir, "refinement.csv"),
+                    numeric=("point", "dt", "deviation"), text=("backend", "theta", "outcome"))
+    if rows is None:
+        raise Skip("refinement.csv missing or empty")
+    points = sorted({int(r["point"]) for r in rows})
+    engines = engines_of(rows)
+    ncols = min(len(points), 3)
+    nrows = math.ceil(len(points) / ncols)
+    fig, grid = plt.subplots(nrows, ncols, squeeze=False, layout="constrained",
+                             figsize=(4.4 * ncols, 3.6 * nrows + 0.6))
+    panels = list(grid.flat)
+    for ax in panels[len(points):]:
+        ax.set_visible(False)
+    colours = {e: f"C{k}" for k, e in enumerate(engines)}
+    for ax, point in zip(panels, points):
+        mine = [r for r in rows if int(r["point"]) == point]
+        theta = mine[0]["theta"].replace(";", ", ")
+        for e in engines:
+            ladder = sorted((r for r in mine if r["backend"] == e), key=lambda r: -r["dt"])
+            if not ladder:
+                continue
+            finest = ladder[-1]["outcome"]
+            pts = [(r["dt"], r["deviation"], r["outcome"] == finest) for r in ladder[:-1]
+                   if math.isfinite(r["deviation"]) and r["deviation"] > 0]
+            if not pts:
+                continue
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-", color=colours[e], label=e)
+            for dt, dev, same in pts:
+                ax.plot(dt, dev, "o", color=colours[e],
+                        markerfacecolor=colours[e] if same else "none")
+        dts = sorted({r["dt"] for r in mine})
+        devs = [r["deviation"] for r in mine if math.isfinite(r["deviation"]) and r["deviation"] > 0]
+        if len(dts) > 1 and devs:
+            top = max(devs)
+            ax.plot([dts[-1], dts[1]], [top, top * dts[1] / dts[-1]], ":", color="0.4",
+                    label="first order")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("physics step dt [s]")
+        ax.set_ylabel("largest deviation from the finest run")
+        ax.set_title(f"θ = ({theta})")
+        ax.legend(fontsize=8)
+    fig.suptitle("Refinement: each engine against its own finest physics step "
+                 "(hollow: the outcome differs from the finest)")
+    return save(fig, figures_dir, "refinement.png")
 
 
 # ---------------------------------------------------------------------------------------
@@ -721,6 +843,8 @@ FIGURES = [
     ("fig4_pi2.png", fig_value_arrows, ("pi2", 4, "PI² update")),
     # then one fig5_<group>.png per learning group (learning_figures below)
     ("transfer.png", fig_transfer, ()),
+    ("transfer_reference.png", fig_transfer, ("reference",)),
+    ("refinement.png", fig_refinement, ()),
 ]
 
 

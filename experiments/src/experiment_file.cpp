@@ -4,6 +4,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -194,7 +195,8 @@ std::optional<bool> ExperimentFile::boolean(const std::string& table,
 }
 
 std::optional<std::vector<std::string>> ExperimentFile::strings(const std::string& table,
-                                                                const std::string& key) const {
+                                                                const std::string& key,
+                                                                bool allow_empty) const {
   const toml::table* t = find_table(impl_->root, table);
   if (t == nullptr || !t->contains(key)) return std::nullopt;
   if (auto v = t->get_as<std::string>(key)) return std::vector<std::string>{v->get()};
@@ -205,10 +207,10 @@ std::optional<std::vector<std::string>> ExperimentFile::strings(const std::strin
       if (s == nullptr) break;
       out.push_back(s->get());
     }
-    if (out.size() == arr->size() && !out.empty()) return out;
+    if (out.size() == arr->size() && (allow_empty || !out.empty())) return out;
   }
-  throw InputError(fmt::format("{}'{}' must be a string or a non-empty array of strings",
-                               where(table, key), qualified(table, key)));
+  throw InputError(fmt::format("{}'{}' must be a string or {}array of strings", where(table, key),
+                               qualified(table, key), allow_empty ? "an " : "a non-empty "));
 }
 
 std::optional<std::vector<std::int64_t>> ExperimentFile::integers(const std::string& table,
@@ -227,6 +229,38 @@ std::optional<std::vector<std::int64_t>> ExperimentFile::integers(const std::str
   }
   throw InputError(fmt::format("{}'{}' must be an integer or a non-empty array of integers",
                                where(table, key), qualified(table, key)));
+}
+
+std::optional<std::vector<std::vector<double>>> ExperimentFile::real_rows(const std::string& table,
+                                                                          const std::string& key,
+                                                                          std::size_t width) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  const auto fail = [&] {
+    return InputError(fmt::format("{}'{}' must be a non-empty array of [{}] arrays of numbers",
+                                  where(table, key), qualified(table, key),
+                                  width == 2 ? "a, b" : fmt::format("{} numbers", width)));
+  };
+  const toml::array* rows = t->get_as<toml::array>(key);
+  if (rows == nullptr || rows->empty()) throw fail();
+  std::vector<std::vector<double>> out;
+  for (const toml::node& row : *rows) {
+    const toml::array* values = row.as_array();
+    if (values == nullptr || values->size() != width) throw fail();
+    std::vector<double> numbers;
+    for (const toml::node& n : *values) {
+      if (auto f = n.as_floating_point()) {
+        numbers.push_back(f->get());
+      } else if (auto i = n.as_integer()) {
+        numbers.push_back(static_cast<double>(i->get()));
+      } else {
+        throw fail();
+      }
+      if (!std::isfinite(numbers.back())) throw fail();
+    }
+    out.push_back(std::move(numbers));
+  }
+  return out;
 }
 
 std::optional<std::vector<double>> ExperimentFile::reals(const std::string& table,

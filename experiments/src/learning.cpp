@@ -262,11 +262,16 @@ LearningProblem with_learner(const LearningProblem& problem, const ExperimentFil
   return p;
 }
 
-ProblemRollouts::ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend)
+ProblemRollouts::ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend,
+                                 int substeps)
     : problem_(problem),
       runner_((backend ? backend : problem.backend)
                   ->create(problem.settings_for(backend ? backend->name : problem.backend_name)),
-              *problem.task) {}
+              *problem.task, substeps) {}
+
+ProblemRollouts::ProblemRollouts(const LearningProblem& problem, std::unique_ptr<World> world,
+                                 int substeps)
+    : problem_(problem), runner_(std::move(world), *problem.task, substeps) {}
 
 RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey& key,
                                    bool noise_free) {

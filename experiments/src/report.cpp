@@ -103,11 +103,14 @@ struct Grid {
   std::map<std::pair<double, double>, bool> success;
 };
 
-Grid load_grid(const ResultStore& store, const std::string& backend) {
+Grid load_grid(const ResultStore& store, const std::string& backend,
+               const std::string& role = "production", int substeps = 0) {
   Grid g;
+  const std::string which =
+      substeps > 0 ? fmt::format("substeps = {}", substeps) : fmt::format("role = '{}'", role);
   for (const auto& row : store.query(fmt::format(
-           "SELECT theta_y, theta_theta, cost, success FROM landscape WHERE backend = '{}'",
-           backend))) {
+           "SELECT theta_y, theta_theta, cost, success FROM landscape WHERE backend = '{}' AND {}",
+           backend, which))) {
     const double y = number(row[0]), t = number(row[1]);
     g.cost[{y, t}] = number(row[2]);
     g.success[{y, t}] = row[3] == "1";
@@ -136,6 +139,7 @@ std::optional<std::pair<double, double>> downhill(const Grid& g, double y, doubl
   const std::size_t j0 = j == 0 ? 0 : j - 1, j1 = std::min(j + 1, g.thetas.size() - 1);
   const double dy = (v(i1, j) - v(i0, j)) / (g.ys[i1] - g.ys[i0]);
   const double dt = (v(i, j1) - v(i, j0)) / (g.thetas[j1] - g.thetas[j0]);
+  if (!std::isfinite(dy) || !std::isfinite(dt)) return std::nullopt;  // a diverged neighbour
   return std::make_pair(-dy, -dt);
 }
 
@@ -188,6 +192,481 @@ std::map<std::string, ArrowStats> arrow_stats(const ResultStore& store, const Gr
 
 std::string percent(int part, int whole) {
   return whole ? fmt::format("{:.0f}% ({}/{})", 100.0 * part / whole, part, whole) : "–";
+}
+
+// The transfer matrix of a group at one step role ("production" or "reference").
+std::string transfer_matrix(const ResultStore& store, const std::string& group,
+                            const std::vector<std::string>& backends, const std::string& role) {
+  std::string out = "| learned on \\ run on |";
+  std::string rule = "|---|";
+  for (const std::string& b : backends) {
+    out += " " + b + " |";
+    rule += "---|";
+  }
+  out += "\n" + rule + "\n";
+  for (const std::string& source : backends) {
+    std::string row = "| " + source + " |";
+    for (const std::string& target : backends) {
+      const auto q = store.query(fmt::format(
+          "SELECT COUNT(*), COALESCE(SUM(success), 0) FROM transfer WHERE grp = '{}' AND "
+          "source_backend = '{}' AND target_backend = '{}' AND role = '{}'",
+          group, source, target, role));
+      const int n = std::stoi(q[0][0]), ok = std::stoi(q[0][1]);
+      row += n ? fmt::format(" {}/{} |", ok, n) : " – |";
+    }
+    out += row + "\n";
+  }
+  return out;
+}
+
+struct Overlap {
+  int both = 0, either = 0;
+  double value() const { return either ? static_cast<double>(both) / either : kNaN; }
+};
+
+// Jaccard overlap of two success sets over the points both grids hold.
+Overlap overlap(const Grid& a, const Grid& b) {
+  Overlap o;
+  for (const auto& [at, ok] : a.success) {
+    const auto it = b.success.find(at);
+    if (it == b.success.end()) continue;
+    o.both += ok && it->second;
+    o.either += ok || it->second;
+  }
+  return o;
+}
+
+std::string overlap_text(const Overlap& o) {
+  return o.either ? fmt::format("{:.2f} ({}/{})", o.value(), o.both, o.either) : "– (no success)";
+}
+
+struct Claim {
+  std::string group, engine, claim, verdict, numbers;
+};
+
+int substeps_of(const ReportInputs& in, const std::string& group) {
+  for (const ReportGroup& g : in.groups) {
+    if (g.name == group) return g.substeps;
+  }
+  return 0;
+}
+
+// Which conclusions survive a change of the physics step: for groups that learn from the
+// same experiment file with the same policy at different steps, each claim checked in
+// both, side by side.
+std::string claims_across_steps(const ReportInputs& in, const std::vector<Claim>& claims) {
+  std::string out;
+  for (std::size_t a = 0; a < in.groups.size(); ++a) {
+    for (std::size_t b = a + 1; b < in.groups.size(); ++b) {
+      const ReportGroup& ga = in.groups[a];
+      const ReportGroup& gb = in.groups[b];
+      if (ga.experiment_path != gb.experiment_path || ga.policy != gb.policy ||
+          ga.substeps == gb.substeps) {
+        continue;
+      }
+      std::string rows;
+      int same = 0, differ = 0;
+      for (const Claim& ca : claims) {
+        if (ca.group != ga.name) continue;
+        for (const Claim& cb : claims) {
+          if (cb.group != gb.name || cb.engine != ca.engine || cb.claim != ca.claim) continue;
+          const bool kept = ca.verdict == cb.verdict;
+          (kept ? same : differ) += 1;
+          rows +=
+              fmt::format("| {} | {} | {} | {} | {} |\n", ca.engine, ca.claim, ca.verdict,
+                          cb.verdict, kept ? "same at both steps" : "depends on the physics step");
+        }
+      }
+      if (rows.empty()) continue;
+      out += fmt::format(
+          "Which of these conclusions survive a change of the physics step: group `{}` ({} "
+          "substeps, dt {:.3g} s) against group `{}` ({} substeps, dt {:.3g} s), same experiment "
+          "file; {} verdict(s) the same at both steps, {} that depend on the step.\n\n",
+          ga.name, ga.substeps, in.refinement.control_period / std::max(1, ga.substeps), gb.name,
+          gb.substeps, in.refinement.control_period / std::max(1, gb.substeps), same, differ);
+      out += fmt::format("| engine | claim | {} ({}) | {} ({}) | |\n|---|---|---|---|---|\n",
+                         ga.name, ga.substeps, gb.name, gb.substeps);
+      out += rows + "\n";
+    }
+  }
+  return out;
+}
+// "Discretisation": what the suite's refinement study found (refine.hpp defines the
+// terms). The gap between two engines at the experiment's step splits into the
+// discretisation gap (each engine at that step against itself at the reference step) and
+// the model gap (the engines against each other at the reference step).
+std::string discretisation_section(const ResultStore& store, const ReportInputs& in) {
+  const ReportRefinement& f = in.refinement;
+  std::string r;
+  auto line = [&](const std::string& text = "") { r += text + "\n"; };
+  const double dt_p = f.control_period / f.production_substeps;
+  const double dt_r = f.control_period / f.reference_substeps;
+  line("## Discretisation: what changes with the physics step");
+  line();
+  line(fmt::format(
+      "Each engine integrates the same control inputs with its own physics step dt = control "
+      "period / substeps; a result that changes when dt is refined is a property of the "
+      "discretisation, not of the engine. Experiment step: {} substeps (dt {:.4g} s); "
+      "reference step: {} substeps (dt {:.4g} s); refinement ladder {}; tolerance {:g} "
+      "(largest pose distance over the episode from the engine's finest run); start "
+      "perturbations {:g} with {} reruns per step. Data: `csv/refinement.csv`, "
+      "`csv/refinement_pairs.csv`, `csv/probes.csv`; `peglab refine` reruns any point.",
+      f.production_substeps, dt_p, f.reference_substeps, dt_r,
+      [&] {
+        std::string t;
+        for (int n : f.ladder) t += (t.empty() ? "" : ", ") + std::to_string(n);
+        return t;
+      }(),
+      f.tolerance, f.perturbation, f.samples));
+  line();
+
+  // refined points
+  std::map<std::string, std::vector<int>> converged_at;       // engine -> converged substeps
+  std::map<std::string, std::vector<std::string>> unsettled;  // engine -> points
+  if (f.points > 0) {
+    line("### Refined episodes");
+    line();
+    line(
+        "Per point θ and engine: the verdict, the converged step (the coarsest from which every "
+        "finer step ends the same way within the tolerance), the observed order of convergence, "
+        "the outcome at the experiment's step and at the finest, and the deviation from the "
+        "finest at the experiment's step.");
+    line();
+    line(
+        "| θ | engine | verdict | converged at | order | outcome at experiment step | outcome "
+        "at finest | deviation at experiment step |");
+    line("|---|---|---|---|---|---|---|---|");
+    for (const auto& row : store.query(fmt::format(
+             "SELECT f.theta, f.backend, f.verdict, f.converged_substeps, f.engine_order, "
+             "(SELECT outcome FROM refinement p WHERE p.point = f.point AND p.backend = f.backend "
+             "AND p.substeps = {}), f.outcome, (SELECT deviation FROM refinement p WHERE p.point "
+             "= f.point AND p.backend = f.backend AND p.substeps = {}), f.reason, f.point FROM "
+             "refinement f WHERE f.substeps = (SELECT MAX(substeps) FROM refinement) ORDER BY "
+             "f.point, f.backend",
+             f.production_substeps, f.production_substeps))) {
+      std::string theta = row[0];
+      std::replace(theta.begin(), theta.end(), ';', ',');
+      theta = "(" + theta + ")";
+      const std::string at = row[3] == "0" ? "–" : row[3];
+      if (row[2] == "converged") converged_at[row[1]].push_back(std::stoi(row[3]));
+      if (row[2] == "not converged") unsettled[row[1]].push_back(theta);
+      const double order = number(row[4]);
+      line(fmt::format("| {} | {} | {}{} | {} | {} | {} | {} | {} |", theta, row[1], row[2],
+                       row[2] == "converged" ? "" : " (" + row[8] + ")", at,
+                       std::isnan(order) ? "–" : fmt::format("{:.2f}", order),
+                       row[5].empty() ? "–" : row[5], row[6],
+                       row[7].empty() ? "–" : fmt::format("{:.3g}", number(row[7]))));
+    }
+    line();
+    line(
+        "Largest difference between engines over the episode [m, rad] and whether their outcomes "
+        "agree, at the experiment's step and at the finest:");
+    line();
+    line("| θ | engines | at experiment step | at finest |");
+    line("|---|---|---|---|");
+    for (const auto& row : store.query(fmt::format(
+             "SELECT (SELECT theta FROM refinement WHERE point = a.point LIMIT 1), a.backend_a, "
+             "a.backend_b, a.distance, a.same_outcome, b.distance, b.same_outcome FROM "
+             "refinement_pairs a JOIN refinement_pairs b ON a.point = b.point AND a.backend_a = "
+             "b.backend_a AND a.backend_b = b.backend_b AND b.substeps = (SELECT MAX(substeps) "
+             "FROM refinement_pairs) WHERE a.substeps = {} ORDER BY a.point, a.backend_a, "
+             "a.backend_b",
+             f.production_substeps))) {
+      auto cell = [](const std::string& d, const std::string& same) {
+        return fmt::format("{:.3g} ({})", number(d), same == "1" ? "same outcome" : "differ");
+      };
+      std::string theta = row[0];
+      std::replace(theta.begin(), theta.end(), ';', ',');
+      line(fmt::format("| ({}) | {} / {} | {} | {} |", theta, row[1], row[2], cell(row[3], row[4]),
+                       cell(row[5], row[6])));
+    }
+    line();
+    line("Each engine's converged step, over the points whose outcome is determinate:");
+    line();
+    for (const std::string& b : in.backends) {
+      const auto& c = converged_at[b];
+      const int worst = c.empty() ? 0 : *std::max_element(c.begin(), c.end());
+      std::string text = c.empty() ? "no point converged within the ladder"
+                                   : fmt::format(
+                                         "{} substeps (dt {:.4g} s) serve all {} converged "
+                                         "point(s)",
+                                         worst, f.control_period / worst, c.size());
+      if (!unsettled[b].empty()) {
+        std::string list;
+        for (const std::string& p : unsettled[b]) list += (list.empty() ? "" : ", ") + p;
+        text += "; not converged within the ladder at " + list;
+      }
+      if (!c.empty()) {
+        text += worst <= f.production_substeps ? "; the experiment's step is converged on them"
+                                               : "; the experiment's step is coarser than that";
+      }
+      line(fmt::format("- {}: {}.", b, text));
+    }
+    line();
+  }
+
+  // landscapes at both steps
+  std::map<std::string, Grid> production, reference;
+  for (const std::string& b : in.backends) {
+    production[b] = load_grid(store, b, "production");
+    reference[b] = load_grid(store, b, "reference");
+  }
+  const bool grids =
+      in.landscape && !reference.empty() && !reference.begin()->second.success.empty();
+  if (grids) {
+    line("### The value grid at both steps");
+    line();
+    line(
+        "Discretisation gap: 1 − the overlap of an engine's success region at the experiment's "
+        "step with its own at the reference step. Model gap: 1 − the overlap of two engines at "
+        "the reference step. A difference between engines at the experiment's step that is "
+        "gone at the reference step was discretisation.");
+    line();
+    line(fmt::format("| engine | successes at {} | at {} | own overlap (1 − discretisation gap) |",
+                     f.production_substeps, f.reference_substeps));
+    line("|---|---|---|---|");
+    for (const std::string& b : in.backends) {
+      int np = 0, nr = 0;
+      for (const auto& [at, ok] : production[b].success) np += ok;
+      for (const auto& [at, ok] : reference[b].success) nr += ok;
+      line(fmt::format("| {} | {} | {} | {} |", b, np, nr,
+                       overlap_text(overlap(production[b], reference[b]))));
+    }
+    line();
+    if (f.landscape_substeps.size() > 2) {
+      // the value grid at every step: each engine against its own finest, and the pairs
+      const int finest = f.landscape_substeps.back();
+      std::map<std::string, Grid> at_finest;
+      for (const std::string& b : in.backends) at_finest[b] = load_grid(store, b, "", finest);
+      line(fmt::format(
+          "The value grid at every step of its ladder: each engine's success region against "
+          "its own at {} substeps, and every pair of engines at the same step (Jaccard "
+          "overlap; in brackets the grid points whose outcome differs):",
+          finest));
+      line();
+      std::string header = "| substeps | dt [s] |", rule = "|---|---|";
+      for (const std::string& b : in.backends) {
+        header += fmt::format(" {} vs own {} |", b, finest);
+        rule += "---|";
+      }
+      for (std::size_t a = 0; a < in.backends.size(); ++a) {
+        for (std::size_t c = a + 1; c < in.backends.size(); ++c) {
+          header += fmt::format(" {} / {} |", in.backends[a], in.backends[c]);
+          rule += "---|";
+        }
+      }
+      line(header);
+      line(rule);
+      for (const int n : f.landscape_substeps) {
+        std::map<std::string, Grid> here;
+        for (const std::string& b : in.backends) here[b] = load_grid(store, b, "", n);
+        auto cell = [](const Grid& x, const Grid& y) {
+          int differ = 0;
+          for (const auto& [at, ok] : x.success) {
+            const auto it = y.success.find(at);
+            differ += it != y.success.end() && it->second != ok;
+          }
+          const Overlap o = overlap(x, y);
+          return o.either ? fmt::format("{:.3f} ({})", o.value(), differ)
+                          : fmt::format("– ({})", differ);
+        };
+        std::string row =
+            fmt::format("| {}{} | {:.4g} |", n, n == f.production_substeps ? " (experiment)" : "",
+                        f.control_period / n);
+        // fmt, not " " + std::string: GCC 12 warns (-Wrestrict) on a literal + string
+        for (const std::string& b : in.backends)
+          row += fmt::format(" {} |", cell(here[b], at_finest[b]));
+        for (std::size_t a = 0; a < in.backends.size(); ++a) {
+          for (std::size_t c = a + 1; c < in.backends.size(); ++c) {
+            row += fmt::format(" {} |", cell(here[in.backends[a]], here[in.backends[c]]));
+          }
+        }
+        line(row);
+      }
+      line();
+    }
+    line(fmt::format("| engines | overlap at {} substeps | at {} (1 − model gap) | verdict |",
+                     f.production_substeps, f.reference_substeps));
+    line("|---|---|---|---|");
+    for (std::size_t a = 0; a < in.backends.size(); ++a) {
+      for (std::size_t c = a + 1; c < in.backends.size(); ++c) {
+        const std::string& ea = in.backends[a];
+        const std::string& ec = in.backends[c];
+        const Overlap op = overlap(production[ea], production[ec]);
+        const Overlap orf = overlap(reference[ea], reference[ec]);
+        const double p = op.value(), q = orf.value();
+        const char* verdict =
+            std::isnan(p) || std::isnan(q) ? "no estimate"
+            : q < 0.95 ? "they differ at the reference step too: a model difference, unless the "
+                         "reference step has not converged there either (see the grid ladder "
+                         "and the refined episodes)"
+            : p < 0.95 ? "the difference vanishes when dt is refined: discretisation"
+                       : "they agree at both steps";
+        line(fmt::format("| {} / {} | {} | {} | {} |", ea, ec, overlap_text(op), overlap_text(orf),
+                         verdict));
+      }
+    }
+    line();
+
+    // warning signs
+    line(
+        "Warning signs per engine over the value grid: how far the peg moves in one physics "
+        "step at its fastest contact (impact speed × dt), against the task's clearance, and the "
+        "deepest penetration seen:");
+    line();
+    line("| engine | step | largest impact speed × dt | of the clearance | deepest penetration |");
+    line("|---|---|---|---|---|");
+    for (const std::string& b : in.backends) {
+      for (const char* role : {"production", "reference"}) {
+        const auto q = store.query(fmt::format(
+            "SELECT substeps, MAX(impact_speed), MAX(max_penetration) FROM landscape WHERE "
+            "backend = '{}' AND role = '{}'",
+            b, role));
+        if (q.empty() || q[0][0].empty()) continue;
+        const int n = std::stoi(q[0][0]);
+        const double travel = number(q[0][1]) * f.control_period / n;
+        line(fmt::format(
+            "| {} | {} substeps | {:.3g} m | {} | {:.3g} m |", b, n, travel,
+            f.clearance > 0 ? fmt::format("{:.0f}%", 100 * travel / f.clearance) : std::string("–"),
+            number(q[0][2])));
+      }
+    }
+    line();
+
+    // indeterminate points
+    const auto probed = store.query(
+        "SELECT backend, COUNT(*), COALESCE(SUM(indeterminate), 0) FROM probes GROUP BY backend "
+        "ORDER BY backend");
+    if (!probed.empty()) {
+      line(fmt::format(
+          "Indeterminate grid points: points whose outcome at the reference step differs from a "
+          "neighbour's, another engine's or their own at the experiment's step were rerun {} "
+          "times at the reference step from starts perturbed by {:g}; those whose reruns did not "
+          "all end the same way are indeterminate (marked × in Figs. 2-4).",
+          f.probe_samples, f.perturbation));
+      line();
+      for (const auto& row : probed) {
+        std::string list;
+        for (const auto& p : store.query(fmt::format(
+                 "SELECT theta_y, theta_theta, successes, samples FROM probes WHERE backend = "
+                 "'{}' AND indeterminate = 1 ORDER BY theta_y, theta_theta LIMIT 12",
+                 row[0]))) {
+          list += fmt::format("{}({}, {}) {}/{}", list.empty() ? "" : ", ", p[0], p[1], p[2], p[3]);
+        }
+        line(fmt::format("- {}: {} probed, {} indeterminate{}", row[0], row[1], row[2],
+                         list.empty() ? "" : ": " + list + (std::stoi(row[2]) > 12 ? ", …" : "")));
+      }
+      line();
+    }
+  }
+
+  // learning that differs between engines at the experiment's step: does the physics
+  // differ there, or only the learner's path over each engine's cost surface?
+  std::string differences;
+  for (const ReportGroup& g : in.groups) {
+    std::map<std::string, std::map<std::string, RunSummary>> by_engine;
+    for (const std::string& b : in.backends) by_engine[b] = summaries(store, g.name, b);
+    for (const std::string& l : g.learners) {
+      std::string rates;
+      int most = -1, least = 1 << 30;
+      std::string best, worst;
+      for (const std::string& b : in.backends) {
+        const auto it = by_engine[b].find(l);
+        if (it == by_engine[b].end()) continue;
+        rates += fmt::format("{}{} {}", rates.empty() ? "" : ", ", b, rate_text(it->second));
+        if (it->second.learned > most) most = it->second.learned, best = b;
+        if (it->second.learned < least) least = it->second.learned, worst = b;
+      }
+      if (best.empty() || most - least < 2) continue;  // within a seed: no difference
+      std::string evidence;
+      if (grids) {
+        const Overlap o = overlap(reference[best], reference[worst]);
+        evidence += fmt::format("success regions of {} and {} at the reference step overlap {}",
+                                best, worst, overlap_text(o));
+      }
+      const auto moved = store.query(fmt::format(
+          "SELECT COUNT(*), COALESCE(SUM(success), 0) FROM transfer WHERE grp = '{}' AND "
+          "learner = '{}' AND source_backend = '{}' AND target_backend = '{}' AND role = "
+          "'reference'",
+          g.name, l, best, worst));
+      const int n = moved.empty() ? 0 : std::stoi(moved[0][0]);
+      const int ok = moved.empty() ? 0 : std::stoi(moved[0][1]);
+      if (n > 0) {
+        evidence += fmt::format(
+            "{}policies learned on {} succeed on {} at the reference step "
+            "{}/{}",
+            evidence.empty() ? "" : "; ", best, worst, ok, n);
+      }
+      const bool physics_agrees = grids &&
+                                  overlap(reference[best], reference[worst]).value() >= 0.95 &&
+                                  (n == 0 || 2 * ok >= n);
+      differences += fmt::format(
+          "- group {}, {}: learned on {} — {}. {}.\n", g.name, l, rates,
+          evidence.empty() ? "no refinement data" : evidence,
+          !grids ? "Without the value grid at the reference step this cannot be split"
+          : physics_agrees
+              ? "The engines agree on which policies succeed once the step is refined: the "
+                "difference is in the learner's path over each engine's cost surface, not in "
+                "the success region"
+              : "The engines disagree at the reference step too: a model difference");
+    }
+  }
+  if (!differences.empty()) {
+    line("### Learning that differs between engines at the experiment's step");
+    line();
+    line(
+        "Learners whose success differs by two seeds or more between engines, with what the "
+        "refinement study says about it:");
+    line();
+    r += differences;
+    line();
+  }
+
+  // learned policies at the reference step
+  for (const ReportGroup& g : in.groups) {
+    const auto own = store.query(fmt::format(
+        "SELECT source_backend, COUNT(*), COALESCE(SUM(success), 0) FROM transfer WHERE grp = "
+        "'{}' AND role = 'reference' AND source_backend = target_backend GROUP BY source_backend "
+        "ORDER BY source_backend",
+        g.name));
+    if (own.empty()) continue;
+    line(fmt::format("### Learned policies of group {} ({} substeps) rerun at the reference step",
+                     g.name, g.substeps));
+    line();
+    line(
+        "Every policy that learned the task on its engine, run noise-free on every engine at "
+        "the reference step. On its own engine this is the discretisation gap of what was "
+        "learned (learners stop at the first success, so their policies sit on the edge of the "
+        "success region); across engines at the reference step, the model gap.");
+    line();
+    r += transfer_matrix(store, g.name, in.backends, "reference");
+    line();
+    for (const auto& row : own) {
+      const int n = std::stoi(row[1]), ok = std::stoi(row[2]);
+      // of those still succeeding on their own engine at the reference step, how many succeed
+      // on each other engine there
+      std::string others;
+      for (const std::string& target : in.backends) {
+        if (target == row[0]) continue;
+        const auto q = store.query(fmt::format(
+            "SELECT COUNT(*), COALESCE(SUM(t.success), 0) FROM transfer t JOIN transfer s ON "
+            "s.grp = t.grp AND s.source_backend = t.source_backend AND s.learner = t.learner AND "
+            "s.seed = t.seed AND s.role = t.role AND s.target_backend = s.source_backend WHERE "
+            "t.grp = '{}' AND t.role = 'reference' AND t.source_backend = '{}' AND "
+            "t.target_backend = '{}' AND s.success = 1",
+            g.name, row[0], target));
+        others += fmt::format("{}{} {}/{}", others.empty() ? "" : ", ", target, q[0][1], q[0][0]);
+      }
+      line(fmt::format(
+          "- learned on {}: {}/{} still succeed there at the reference step (discretisation gap "
+          "{}){}.",
+          row[0], ok, n, percent(n - ok, n),
+          others.empty() ? ""
+                         : "; of those, on the other engines at the reference step: " + others));
+    }
+    line();
+  }
+  return r;
 }
 
 }  // namespace
@@ -244,7 +723,8 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
 
   // learning tables
   for (const ReportGroup& g : in.groups) {
-    line(fmt::format("## Learning: {} ({} policy)", g.name, g.policy));
+    line(fmt::format("## Learning: {} ({} policy, {} physics substeps per control step)", g.name,
+                     g.policy, g.substeps));
     line();
     line(
         "Success: seeds whose noise-free rollout inserted the peg within the budget. Rollouts: "
@@ -275,26 +755,7 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
         "Only policies that learned the task on their own engine are transferred; each cell is "
         "successes / policies.");
     line();
-    std::string header = "| learned on \\ run on |";
-    std::string rule = "|---|";
-    for (const std::string& b : in.backends) {
-      header += " " + b + " |";
-      rule += "---|";
-    }
-    line(header);
-    line(rule);
-    for (const std::string& source : in.backends) {
-      std::string row = "| " + source + " |";
-      for (const std::string& target : in.backends) {
-        const auto q = store.query(fmt::format(
-            "SELECT COUNT(*), COALESCE(SUM(success), 0) FROM transfer WHERE grp = '{}' AND "
-            "source_backend = '{}' AND target_backend = '{}'",
-            g.name, source, target));
-        const int n = std::stoi(q[0][0]), ok = std::stoi(q[0][1]);
-        row += n ? fmt::format(" {}/{} |", ok, n) : " – |";
-      }
-      line(row);
-    }
+    r += transfer_matrix(store, g.name, in.backends, "production");
     line();
   }
 
@@ -320,8 +781,11 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
           best = at;
         }
       }
-      line(fmt::format("| {} | {} | {} | {:.4g} | ({:.2f}, {:.2f}) |", b, g.cost.size(), successes,
-                       lowest, best.first, best.second));
+      // diverged points have no cost (NaN) and are never the lowest
+      line(std::isnan(best.first)
+               ? fmt::format("| {} | {} | {} | – | – |", b, g.cost.size(), successes)
+               : fmt::format("| {} | {} | {} | {:.4g} | ({:.2f}, {:.2f}) |", b, g.cost.size(),
+                             successes, lowest, best.first, best.second));
     }
     line();
     line("Overlap of the success regions (Jaccard index: points succeeding on both / on either):");
@@ -331,18 +795,9 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     line("|---|---|---|---|");
     for (std::size_t a = 0; a < in.backends.size(); ++a) {
       for (std::size_t c = a + 1; c < in.backends.size(); ++c) {
-        const Grid& ga = grids[in.backends[a]];
-        const Grid& gc = grids[in.backends[c]];
-        int both = 0, either = 0;
-        for (const auto& [at, ok] : ga.success) {
-          const auto it = gc.success.find(at);
-          const bool other = it != gc.success.end() && it->second;
-          both += ok && other;
-          either += ok || other;
-        }
-        line(fmt::format(
-            "| {} / {} | {} | {} | {} |", in.backends[a], in.backends[c], both, either,
-            either ? fmt::format("{:.2f}", static_cast<double>(both) / either) : std::string("–")));
+        const Overlap o = overlap(grids[in.backends[a]], grids[in.backends[c]]);
+        line(fmt::format("| {} / {} | {} | {} | {} |", in.backends[a], in.backends[c], o.both,
+                         o.either, o.either ? fmt::format("{:.2f}", o.value()) : std::string("–")));
       }
     }
     line();
@@ -362,9 +817,12 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     line();
   }
 
+  if (in.refinement.enabled) r += discretisation_section(store, in);
+
   // the seed report's claims
   line("## The seed report's claims, checked");
   line();
+  std::vector<Claim> claims;
   for (const ReportGroup& g : in.groups) {
     for (const std::string& b : in.backends) {
       const auto sums = summaries(store, g.name, b);
@@ -374,21 +832,25 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
         const auto& re = sums.at("reinforce");
         const auto& pi = sums.at("pi2");
         const bool agree = rank_key(re) < rank_key(pi) && rank_key(pi) < rank_key(fd);
-        line(fmt::format(
-            "- **{}, DMP: \"REINFORCE outperformed PI² which outperformed Finite Differences\"** "
-            "— {}. Seeds learned: REINFORCE {}, PI² {}, FD {}; rollouts to success (median "
-            "[quartiles]): REINFORCE {}, PI² {}, FD {}.",
-            b, agree ? "agrees" : "does not agree", rate_text(re), rate_text(pi), rate_text(fd),
-            median_iqr(re.rollouts), median_iqr(pi.rollouts), median_iqr(fd.rollouts)));
+        claims.push_back(
+            {g.name, b, "DMP: \"REINFORCE outperformed PI² which outperformed Finite Differences\"",
+             agree ? "agrees" : "does not agree",
+             fmt::format("Seeds learned: REINFORCE {}, PI² {}, FD {}; rollouts to success (median "
+                         "[quartiles]): REINFORCE {}, PI² {}, FD {}.",
+                         rate_text(re), rate_text(pi), rate_text(fd), median_iqr(re.rollouts),
+                         median_iqr(pi.rollouts), median_iqr(fd.rollouts))});
         const long budget = 50;
         const double c_re = median_cost_at(store, g.name, b, "reinforce", budget);
         const double c_pi = median_cost_at(store, g.name, b, "pi2", budget);
         const double c_fd = median_cost_at(store, g.name, b, "fd", budget);
-        const bool quick = c_re < c_pi && c_re < c_fd;
-        line(fmt::format(
-            "- **{}, DMP: \"REINFORCE converges on a small cost quickly\"** — {}. Median "
-            "noise-free cost after {} rollouts: REINFORCE {:.4g}, PI² {:.4g}, FD {:.4g}.",
-            b, quick ? "agrees" : "does not agree", budget, c_re, c_pi, c_fd));
+        const bool estimated = !std::isnan(c_re) && !std::isnan(c_pi) && !std::isnan(c_fd);
+        claims.push_back({g.name, b, "DMP: \"REINFORCE converges on a small cost quickly\"",
+                          !estimated                   ? "no estimate"
+                          : c_re < c_pi && c_re < c_fd ? "agrees"
+                                                       : "does not agree",
+                          fmt::format("Median noise-free cost after {} rollouts: REINFORCE "
+                                      "{:.4g}, PI² {:.4g}, FD {:.4g}.",
+                                      budget, c_re, c_pi, c_fd)});
       }
       if (g.policy == "linear_gaussian" && has("fd") && has("reinforce")) {
         const auto& fd = sums.at("fd");
@@ -396,15 +858,23 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
         const long budget = 25;
         const double c_re = median_cost_at(store, g.name, b, "reinforce", budget);
         const double c_fd = median_cost_at(store, g.name, b, "fd", budget);
-        line(fmt::format(
-            "- **{}, linear policy: \"REINFORCE is able to find a low cost region quicker\" than "
-            "FD** — {}. Median noise-free cost after {} rollouts: REINFORCE {:.4g}, FD {:.4g}. "
-            "Seeds learned: REINFORCE {} (rollouts {}), FD {} (rollouts {}); the seed saw FD "
-            "learn first in its one run and called it not significant.",
-            b, c_re < c_fd ? "agrees" : "does not agree", budget, c_re, c_fd, rate_text(re),
-            median_iqr(re.rollouts), rate_text(fd), median_iqr(fd.rollouts)));
+        claims.push_back(
+            {g.name, b,
+             "linear policy: \"REINFORCE is able to find a low cost region quicker\" than FD",
+             std::isnan(c_re) || std::isnan(c_fd) ? "no estimate"
+             : c_re < c_fd                        ? "agrees"
+                                                  : "does not agree",
+             fmt::format("Median noise-free cost after {} rollouts: REINFORCE {:.4g}, FD {:.4g}. "
+                         "Seeds learned: REINFORCE {} (rollouts {}), FD {} (rollouts {}); the seed "
+                         "saw FD learn first in its one run and called it not significant.",
+                         budget, c_re, c_fd, rate_text(re), median_iqr(re.rollouts), rate_text(fd),
+                         median_iqr(fd.rollouts))});
       }
     }
+  }
+  for (const Claim& c : claims) {
+    line(fmt::format("- **{}, group {} ({} substeps), {}** — {}. {}", c.engine, c.group,
+                     substeps_of(in, c.group), c.claim, c.verdict, c.numbers));
   }
   if (in.landscape) {
     for (const std::string& b : in.backends) {
@@ -412,12 +882,19 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
       if (stats.empty()) continue;
       bool never_worse_steep = true;
       bool some_better_steep = false;
+      bool estimated = true;
       std::string numbers;
       std::string noisiest;
       double worst = 2.0;
       for (const auto& [learner, s] : stats) {
-        const double steep = s.steep ? static_cast<double>(s.steep_down) / s.steep : kNaN;
-        const double flat = s.flat ? static_cast<double>(s.flat_down) / s.flat : kNaN;
+        if (s.steep == 0 || s.flat == 0) {  // no arrow in one part: nothing to compare
+          estimated = false;
+          numbers += fmt::format("{}{} no estimate ({} steep, {} flat arrows)",
+                                 numbers.empty() ? "" : "; ", learner, s.steep, s.flat);
+          continue;
+        }
+        const double steep = static_cast<double>(s.steep_down) / s.steep;
+        const double flat = static_cast<double>(s.flat_down) / s.flat;
         if (!(steep >= flat)) never_worse_steep = false;
         if (steep > flat) some_better_steep = true;
         numbers += fmt::format("{}{} {:.0f}% steep / {:.0f}% flat", numbers.empty() ? "" : "; ",
@@ -431,17 +908,23 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
           "- **{}, Figs. 2-4: \"in the steeper areas all methods give updates in the correct "
           "direction; they have trouble where the cost flattens\"** — {}. Downhill arrows: {}.",
           b,
-          !never_worse_steep  ? "does not agree"
-          : some_better_steep ? "agrees"
-                              : "no difference between steep and flat parts was measured",
+          !estimated           ? "no estimate"
+          : !never_worse_steep ? "does not agree"
+          : some_better_steep  ? "agrees"
+                               : "no difference between steep and flat parts was measured",
           numbers));
-      line(
-          fmt::format("- **{}, Fig. 4: \"PI² has the noisiest updates\"** — {}: the learner "
-                      "with the fewest downhill arrows is {}.",
-                      b, noisiest == "pi2" ? "agrees" : "does not agree", noisiest));
+      line(fmt::format(
+          "- **{}, Fig. 4: \"PI² has the noisiest updates\"** — {}: the learner with the fewest "
+          "downhill arrows is {}.",
+          b,
+          noisiest.empty()    ? "no estimate"
+          : noisiest == "pi2" ? "agrees"
+                              : "does not agree",
+          noisiest.empty() ? "–" : noisiest));
     }
   }
   line();
+  r += claims_across_steps(in, claims);
 
   line("## Parameters used");
   line();

@@ -20,13 +20,27 @@ CREATE TABLE IF NOT EXISTS learning_runs(key TEXT PRIMARY KEY, grp TEXT, policy 
 CREATE TABLE IF NOT EXISTS learning_iterations(key TEXT, grp TEXT, policy TEXT, backend TEXT,
   learner TEXT, seed INTEGER, iteration INTEGER, rollouts INTEGER, batch_mean_cost REAL,
   noise_free_cost REAL, success INTEGER, PRIMARY KEY(key, iteration));
-CREATE TABLE IF NOT EXISTS landscape(backend TEXT, theta_y REAL, theta_theta REAL, cost REAL,
-  success INTEGER, PRIMARY KEY(backend, theta_y, theta_theta));
+CREATE TABLE IF NOT EXISTS landscape(backend TEXT, substeps INTEGER, role TEXT, theta_y REAL,
+  theta_theta REAL, cost REAL, success INTEGER, diverged INTEGER, impact_speed REAL,
+  max_penetration REAL, PRIMARY KEY(backend, substeps, theta_y, theta_theta));
 CREATE TABLE IF NOT EXISTS arrows(backend TEXT, learner TEXT, theta_y REAL, theta_theta REAL,
   step_y REAL, step_theta REAL, PRIMARY KEY(backend, learner, theta_y, theta_theta));
 CREATE TABLE IF NOT EXISTS transfer(grp TEXT, policy TEXT, source_backend TEXT,
-  target_backend TEXT, learner TEXT, seed INTEGER, success INTEGER, cost REAL,
-  PRIMARY KEY(grp, source_backend, target_backend, learner, seed));
+  target_backend TEXT, learner TEXT, seed INTEGER, substeps INTEGER, role TEXT,
+  success INTEGER, diverged INTEGER, cost REAL,
+  PRIMARY KEY(grp, source_backend, target_backend, learner, seed, substeps));
+CREATE TABLE IF NOT EXISTS refinement(point INTEGER, theta TEXT, backend TEXT,
+  substeps INTEGER, dt REAL, outcome TEXT, x REAL, y REAL, theta_final REAL, deviation REAL,
+  step_difference REAL, observed_order REAL, impact_speed REAL, max_penetration REAL,
+  perturbed INTEGER, perturbed_successes INTEGER, perturbed_outcome_changes INTEGER,
+  perturbed_spread REAL, converged_substeps INTEGER, verdict TEXT, reason TEXT,
+  engine_order REAL, PRIMARY KEY(point, backend, substeps));
+CREATE TABLE IF NOT EXISTS refinement_pairs(point INTEGER, substeps INTEGER, backend_a TEXT,
+  backend_b TEXT, distance REAL, same_outcome INTEGER,
+  PRIMARY KEY(point, substeps, backend_a, backend_b));
+CREATE TABLE IF NOT EXISTS probes(backend TEXT, theta_y REAL, theta_theta REAL,
+  substeps INTEGER, samples INTEGER, successes INTEGER, success INTEGER, indeterminate INTEGER,
+  PRIMARY KEY(backend, theta_y, theta_theta));
 CREATE TABLE IF NOT EXISTS filmstrip(backend TEXT, learner TEXT, seed INTEGER, step INTEGER,
   x REAL, y REAL, theta REAL, PRIMARY KEY(backend, step));
 )";

@@ -21,6 +21,7 @@
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/report.hpp"
 #include "peglab/experiments/store.hpp"
 
@@ -53,6 +54,21 @@ struct LandscapeSpec {
   std::vector<std::string> arrow_learners{"fd", "reinforce", "pi2"};
 };
 
+// The refinement study of a suite: episodes refined over a ladder of physics steps on
+// every engine (refine.hpp), and the landscape, the transfer and the learned policies
+// rerun at a finer reference step.
+struct RefinementSpec {
+  bool enabled = false;
+  std::string experiment_path;
+  std::shared_ptr<ExperimentFile> experiment;
+  LearningProblem base;
+  RefinementSettings settings;
+  std::vector<Eigen::VectorXd> points;  ///< parameter vectors of the experiment's policy
+  int reference_substeps = 0;           ///< the finer step the landscape and transfer rerun at
+  std::vector<int> landscape_substeps;  ///< every step the value grid is run at besides its own
+  int probe_samples = 0;                ///< perturbed reruns of landscape points near a change
+};
+
 struct SuiteSpec {
   std::string path;
   std::string text;  ///< the file's bytes, kept in the store: --resume must match them
@@ -61,6 +77,7 @@ struct SuiteSpec {
   std::vector<std::uint64_t> seeds;
   std::vector<LearningGroup> groups;
   LandscapeSpec landscape;
+  RefinementSpec refinement;
   int filmstrip_frames = 8;
   std::string filmstrip_group;  ///< learning group whose learned policy is drawn
 };
@@ -84,13 +101,16 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   spec.text = read_text(path);
   const ExperimentFile file = ExperimentFile::parse(spec.text, path);
   const fs::path folder = fs::path(path).parent_path();
-  file.require_subtables_in("", {"suite", "learning", "landscape", "filmstrip"});
+  file.require_subtables_in("", {"suite", "learning", "landscape", "refinement", "filmstrip"});
   file.require_keys_in("", {});
   file.require_keys_in("suite", {"description", "backends", "seeds"});
   file.require_keys_in("landscape",
                        {"experiment", "theta_y", "theta_theta", "granularity", "arrow_granularity",
                         "arrow_rollouts", "arrow_variance", "arrow_learners"});
   file.require_keys_in("filmstrip", {"group", "frames"});
+  file.require_keys_in("refinement",
+                       {"experiment", "substeps", "points", "tolerance", "perturb", "samples",
+                        "reference_substeps", "landscape_substeps", "probe_samples"});
   spec.description = file.string("suite", "description").value_or("");
 
   std::vector<std::string> all_built;
@@ -204,11 +224,99 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     l.arrow_granularity = p.real("arrow_granularity");
     l.arrow_rollouts = p.integer("arrow_rollouts");
     l.arrow_variance = p.real("arrow_variance");
-    l.arrow_learners = grid_keys(file, "landscape", "arrow_learners", l.arrow_learners);
+    // an empty list: the value grid without arrows
+    l.arrow_learners = file.strings("landscape", "arrow_learners", true).value_or(l.arrow_learners);
     for (const std::string& name : l.arrow_learners) {
       if (builtin_learners().find(name) == nullptr) {
         throw InputError(file.where("landscape", "arrow_learners") + "unknown learner '" + name +
                          "'; known learners: " + builtin_learners().known_names());
+      }
+    }
+  }
+  if (file.has_table("refinement")) {
+    RefinementSpec& r = spec.refinement;
+    r.enabled = true;
+    if (file.string("refinement", "experiment")) {
+      r.experiment = load_experiment("refinement", r.experiment_path);
+      r.base = load_learning_problem(catalog, *r.experiment);
+    } else if (spec.landscape.enabled) {
+      r.experiment_path = spec.landscape.experiment_path;
+      r.experiment = spec.landscape.experiment;
+      r.base = spec.landscape.base;
+    } else {
+      throw InputError(
+          file.where("refinement", "") +
+          "[refinement] needs 'experiment' (or a [landscape] whose experiment it uses)");
+    }
+    if (auto ladder = file.integers("refinement", "substeps")) {
+      r.settings.substeps.clear();
+      for (std::int64_t n : *ladder) {
+        if (n < 1 || n > 100000 ||
+            (!r.settings.substeps.empty() && n <= r.settings.substeps.back())) {
+          throw InputError(file.where("refinement", "substeps") +
+                           "'substeps' must increase, each in [1, 100000]");
+        }
+        r.settings.substeps.push_back(static_cast<int>(n));
+      }
+      if (r.settings.substeps.size() < 2) {
+        throw InputError(file.where("refinement", "substeps") +
+                         "'substeps' needs two or more steps");
+      }
+    }
+    ParamSet p("[refinement]",
+               {real_param("tolerance", 0.01, 1e-9, 1e3,
+                           "deviation from the finest run that counts as converged [m, rad]"),
+                real_param("perturb", 1e-6, 0.0, 1.0, "size of the start perturbations [m, rad]"),
+                integer_param("samples", 4, 0, 1000, "perturbed reruns per step of a point"),
+                integer_param("reference_substeps", r.settings.substeps.back(), 1, 100000,
+                              "substeps of the reference step"),
+                integer_param("probe_samples", 4, 0, 1000,
+                              "perturbed reruns of landscape points near a change")});
+    for (const char* key :
+         {"tolerance", "perturb", "samples", "reference_substeps", "probe_samples"}) {
+      if (auto v = file.reals("refinement", key)) {
+        if (v->size() != 1) throw InputError(file.where("refinement", key) + "expected a number");
+        try {
+          p.set(key, v->front());
+        } catch (const InputError& e) {
+          throw InputError(file.where("refinement", key) + e.what());
+        }
+      }
+    }
+    r.settings.tolerance = p.real("tolerance");
+    r.settings.perturbation = p.real("perturb");
+    r.settings.samples = r.settings.perturbation > 0.0 ? p.integer("samples") : 0;
+    r.settings.jobs = 1;  // the suite runs whole units in parallel
+    r.reference_substeps = p.integer("reference_substeps");
+    r.probe_samples = r.settings.perturbation > 0.0 ? p.integer("probe_samples") : 0;
+    const int production = r.base.task->episode().substeps;
+    if (r.reference_substeps == production) {
+      throw InputError(file.where("refinement", "reference_substeps") +
+                       fmt::format("the reference step must differ from the experiment's own "
+                                   "({} substeps)",
+                                   production));
+    }
+    for (const std::int64_t n :
+         file.integers("refinement", "landscape_substeps").value_or(std::vector<std::int64_t>{})) {
+      if (n < 1 || n > 100000 || n == production ||
+          std::find(r.landscape_substeps.begin(), r.landscape_substeps.end(), n) !=
+              r.landscape_substeps.end()) {
+        throw InputError(file.where("refinement", "landscape_substeps") +
+                         fmt::format("'landscape_substeps' must be distinct, in [1, 100000] and "
+                                     "differ from the experiment's own {} substeps",
+                                     production));
+      }
+      r.landscape_substeps.push_back(static_cast<int>(n));
+    }
+    if (std::find(r.landscape_substeps.begin(), r.landscape_substeps.end(), r.reference_substeps) ==
+        r.landscape_substeps.end()) {
+      r.landscape_substeps.push_back(r.reference_substeps);
+    }
+    std::sort(r.landscape_substeps.begin(), r.landscape_substeps.end());
+    const auto width = static_cast<std::size_t>(r.base.initial.size());
+    if (auto rows = file.real_rows("refinement", "points", width)) {
+      for (const std::vector<double>& row : *rows) {
+        r.points.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()));
       }
     }
   }
@@ -339,20 +447,33 @@ Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::st
   return u;
 }
 
-Unit landscape_unit(const Catalog& catalog, const LandscapeSpec& l, const std::string& backend) {
+// The noise-free value grid on one engine, at the experiment's own step (substeps 0,
+// role "production") or at another (role "reference").
+Unit landscape_unit(const Catalog& catalog, const LandscapeSpec& l, const std::string& backend,
+                    int substeps, const std::string& role) {
   Unit u;
-  u.key = "landscape/" + backend;
+  u.key =
+      substeps == 0 ? "landscape/" + backend : fmt::format("landscape/{}/{}", backend, substeps);
   u.kind = "landscape";
-  u.run = [&l, &catalog, backend]() -> std::vector<StoreRows> {
-    ProblemRollouts rollouts(l.base, &catalog.backends.at(backend));
+  u.run = [&l, &catalog, backend, substeps, role]() -> std::vector<StoreRows> {
+    ProblemRollouts rollouts(l.base, &catalog.backends.at(backend), substeps);
+    const int used = substeps > 0 ? substeps : l.base.task->episode().substeps;
     StoreRows rows{"landscape", {}};
     for (double ty : grid(l.y_min, l.y_max, l.granularity)) {
       if (g_stop.load()) return {};
       for (double tt : grid(l.theta_min, l.theta_max, l.granularity)) {
         Eigen::Vector2d theta(ty, tt);
         const RolloutSample s = rollouts.run(theta, StreamKey{0}, true);
-        rows.rows.push_back(
-            {backend, ty, tt, s.cost, static_cast<long long>(rollouts.succeeded())});
+        const Trajectory& tr = rollouts.trajectory();
+        double deepest = 0.0;
+        for (int t = 0; t < tr.steps; ++t) {
+          deepest = std::max(deepest, tr.contacts[static_cast<std::size_t>(t)].max_penetration);
+        }
+        rows.rows.push_back({backend, static_cast<long long>(used), role, ty, tt,
+                             // a diverged rollout's cost is a partial sum: never a value
+                             s.diverged ? StoreValue{} : StoreValue{s.cost},
+                             static_cast<long long>(rollouts.succeeded()),
+                             static_cast<long long>(s.diverged), impact_speed(tr), deepest});
       }
     }
     return {rows};
@@ -425,16 +546,23 @@ Unit transfer_unit(const Catalog& catalog, const SuiteSpec& spec, const Learning
   if (found.empty()) throw RunError("transfer needs the finished run " + u.key.substr(9));
   const bool learned = found[0][1] == "1";
   LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  // at the group's own step, and (with a refinement study) at the reference step
+  std::vector<std::pair<int, std::string>> steps = {{0, "production"}};
+  if (spec.refinement.enabled) steps.emplace_back(spec.refinement.reference_substeps, "reference");
   u.run = [&catalog, &spec, problem = std::move(problem), theta = split_theta(found[0][0]), learned,
-           group = g.name, source, learner, seed]() -> std::vector<StoreRows> {
+           steps, group = g.name, source, learner, seed]() -> std::vector<StoreRows> {
     StoreRows rows{"transfer", {}};
     if (!learned) return {rows};  // only policies that learned the task on their engine
-    for (const std::string& target : spec.backends) {
-      ProblemRollouts rollouts(problem, &catalog.backends.at(target));
-      const RolloutSample s = rollouts.run(theta, StreamKey{seed}, true);
-      rows.rows.push_back({group, problem.policy_name, source, target, learner,
-                           static_cast<long long>(seed),
-                           static_cast<long long>(rollouts.succeeded()), s.cost});
+    for (const auto& [substeps, role] : steps) {
+      const int used = substeps > 0 ? substeps : problem.task->episode().substeps;
+      for (const std::string& target : spec.backends) {
+        ProblemRollouts rollouts(problem, &catalog.backends.at(target), substeps);
+        const RolloutSample s = rollouts.run(theta, StreamKey{seed}, true);
+        rows.rows.push_back(
+            {group, problem.policy_name, source, target, learner, static_cast<long long>(seed),
+             static_cast<long long>(used), role, static_cast<long long>(rollouts.succeeded()),
+             static_cast<long long>(s.diverged), s.diverged ? StoreValue{} : StoreValue{s.cost}});
+      }
     }
     return {rows};
   };
@@ -494,6 +622,157 @@ Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const Learnin
       const State& s = tr.states[static_cast<std::size_t>(step)];
       rows.rows.push_back({backend, learner, static_cast<long long>(seed),
                            static_cast<long long>(step), s[0], s[1], s[2]});
+    }
+    return {rows};
+  };
+  return u;
+}
+
+StoreValue real_or_null(double v) { return std::isnan(v) ? StoreValue{} : StoreValue{v}; }
+
+// One point of the refinement study: its ladder on every engine (run_refinement).
+Unit refine_unit(const Catalog& catalog, const SuiteSpec& spec, std::size_t index) {
+  Unit u;
+  u.key = fmt::format("refine/{}", index);
+  u.kind = "refinement";
+  u.run = [&catalog, &spec, index]() -> std::vector<StoreRows> {
+    if (g_stop.load()) return {};
+    const RefinementSpec& r = spec.refinement;
+    const Eigen::VectorXd& theta = r.points[index];
+    const EpisodeRunner run = [&](const std::string& backend, int substeps, double eps,
+                                  int sample) {
+      std::unique_ptr<World> world =
+          catalog.backends.at(backend).create(r.base.settings_for(backend));
+      if (eps > 0.0) {
+        world = perturbed_world(std::move(world), eps,
+                                StreamKey{index, static_cast<std::uint64_t>(substeps), 1,
+                                          static_cast<std::uint64_t>(sample)});
+      }
+      ProblemRollouts rollouts(r.base, std::move(world), substeps);
+      rollouts.run(theta, StreamKey{0}, true);
+      StudyEpisode e;
+      e.trajectory = rollouts.trajectory();
+      e.success = rollouts.succeeded();
+      return e;
+    };
+    const EpisodeSpec& ep = r.base.task->episode();
+    const RefinementStudy study =
+        run_refinement(spec.backends, r.settings, run, ep.control_period, ep.clearance);
+    const auto point = static_cast<long long>(index);
+    const std::string at = join_theta(theta);
+    StoreRows rungs{"refinement", {}};
+    for (const EngineLadder& e : study.engines) {
+      for (const Rung& g : e.rungs) {
+        rungs.rows.push_back({point,
+                              at,
+                              e.backend,
+                              static_cast<long long>(g.substeps),
+                              g.dt,
+                              std::string(outcome_name(g.outcome)),
+                              g.final_state[0],
+                              g.final_state[1],
+                              g.final_state[2],
+                              real_or_null(g.deviation),
+                              real_or_null(g.step_difference),
+                              real_or_null(g.order),
+                              g.impact_speed,
+                              g.max_penetration,
+                              static_cast<long long>(g.perturbed),
+                              static_cast<long long>(g.perturbed_successes),
+                              static_cast<long long>(g.perturbed_outcome_changes),
+                              g.perturbed_spread,
+                              static_cast<long long>(e.converged_substeps()),
+                              e.verdict,
+                              e.reason,
+                              real_or_null(e.order)});
+      }
+    }
+    StoreRows pairs{"refinement_pairs", {}};
+    for (std::size_t k = 0; k < study.cross_engine.size(); ++k) {
+      for (std::size_t p = 0; p < study.pairs.size(); ++p) {
+        const auto [a, c] = study.pairs[p];
+        const EngineLadder& ea = study.engines[static_cast<std::size_t>(a)];
+        const EngineLadder& ec = study.engines[static_cast<std::size_t>(c)];
+        pairs.rows.push_back({point, static_cast<long long>(r.settings.substeps[k]), ea.backend,
+                              ec.backend, real_or_null(study.pair_distance[k][p]),
+                              static_cast<long long>(ea.rungs[k].outcome == ec.rungs[k].outcome)});
+      }
+    }
+    return {rungs, pairs};
+  };
+  return u;
+}
+
+// Landscape points whose outcome at the reference step may be indeterminate: those that
+// differ there from a grid neighbour, from another engine or from their own production
+// step. Each is rerun probe_samples times at the reference step from starts perturbed by
+// [refinement] perturb; a point whose reruns do not all end as it did is indeterminate.
+Unit probe_unit(const Catalog& catalog, const SuiteSpec& spec, const std::string& backend,
+                const ResultStore& store) {
+  Unit u;
+  u.key = "probe/" + backend;
+  u.kind = "probe";
+  const LandscapeSpec& l = spec.landscape;
+  const RefinementSpec& r = spec.refinement;
+  using Point = std::pair<double, double>;
+  std::map<std::string, std::map<Point, bool>> reference;
+  std::map<Point, bool> production;
+  for (const auto& row :
+       store.query("SELECT backend, role, theta_y, theta_theta, success FROM landscape")) {
+    const Point at{std::stod(row[2]), std::stod(row[3])};
+    if (row[1] == "reference") reference[row[0]][at] = row[4] == "1";
+    if (row[1] == "production" && row[0] == backend) production[at] = row[4] == "1";
+  }
+  const std::vector<double> ys = grid(l.y_min, l.y_max, l.granularity);
+  const std::vector<double> ts = grid(l.theta_min, l.theta_max, l.granularity);
+  struct Suspect {
+    std::size_t i, j;
+    bool success;
+  };
+  std::vector<Suspect> suspects;
+  const std::map<Point, bool>& mine = reference[backend];
+  for (std::size_t i = 0; i < ys.size(); ++i) {
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      const auto it = mine.find({ys[i], ts[j]});
+      if (it == mine.end()) continue;
+      const bool ok = it->second;
+      bool suspect = production.count(it->first) && production.at(it->first) != ok;
+      for (const auto& [other, points] : reference) {
+        const auto o = points.find(it->first);
+        suspect = suspect || (o != points.end() && o->second != ok);
+      }
+      const std::pair<long, long> steps[] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+      for (const auto& [di, dj] : steps) {
+        const long ni = static_cast<long>(i) + di, nj = static_cast<long>(j) + dj;
+        if (ni < 0 || nj < 0 || ni >= static_cast<long>(ys.size()) ||
+            nj >= static_cast<long>(ts.size())) {
+          continue;
+        }
+        const auto n =
+            mine.find({ys[static_cast<std::size_t>(ni)], ts[static_cast<std::size_t>(nj)]});
+        suspect = suspect || (n != mine.end() && n->second != ok);
+      }
+      if (suspect) suspects.push_back({i, j, ok});
+    }
+  }
+  u.run = [&catalog, &l, &r, backend, ys, ts, suspects]() -> std::vector<StoreRows> {
+    StoreRows rows{"probes", {}};
+    for (const Suspect& p : suspects) {
+      if (g_stop.load()) return {};
+      int successes = 0;
+      for (int k = 0; k < r.probe_samples; ++k) {
+        std::unique_ptr<World> world = perturbed_world(
+            catalog.backends.at(backend).create(l.base.settings_for(backend)),
+            r.settings.perturbation, StreamKey{p.i, p.j, 2, static_cast<std::uint64_t>(k)});
+        ProblemRollouts rollouts(l.base, std::move(world), r.reference_substeps);
+        rollouts.run(Eigen::Vector2d(ys[p.i], ts[p.j]), StreamKey{0}, true);
+        successes += rollouts.succeeded();
+      }
+      const int expected = p.success ? r.probe_samples : 0;
+      rows.rows.push_back({backend, ys[p.i], ts[p.j], static_cast<long long>(r.reference_substeps),
+                           static_cast<long long>(r.probe_samples),
+                           static_cast<long long>(successes), static_cast<long long>(p.success),
+                           static_cast<long long>(successes != expected)});
     }
     return {rows};
   };
@@ -595,18 +874,33 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
       "final_noise_free_cost, theta FROM learning_runs ORDER BY grp, backend, learner, seed",
       (csv / "learning_runs.csv").string());
   store.export_csv(
-      "SELECT backend, theta_y, theta_theta, cost, success FROM landscape ORDER BY backend, "
-      "theta_y, theta_theta",
+      "SELECT backend, substeps, role, theta_y, theta_theta, cost, success, diverged, "
+      "impact_speed, max_penetration FROM landscape ORDER BY backend, substeps, theta_y, "
+      "theta_theta",
       (csv / "landscape.csv").string());
+  store.export_csv(
+      "SELECT point, theta, backend, substeps, dt, outcome, x, y, theta_final, deviation, "
+      "step_difference, observed_order, impact_speed, max_penetration, perturbed, "
+      "perturbed_successes, perturbed_outcome_changes, perturbed_spread, converged_substeps, "
+      "verdict, engine_order FROM refinement ORDER BY point, backend, substeps",
+      (csv / "refinement.csv").string());
+  store.export_csv(
+      "SELECT point, substeps, backend_a, backend_b, distance, same_outcome FROM "
+      "refinement_pairs ORDER BY point, substeps, backend_a, backend_b",
+      (csv / "refinement_pairs.csv").string());
+  store.export_csv(
+      "SELECT backend, theta_y, theta_theta, substeps, samples, successes, success, "
+      "indeterminate FROM probes ORDER BY backend, theta_y, theta_theta",
+      (csv / "probes.csv").string());
   store.export_csv(fmt::format("SELECT backend, learner, theta_y, theta_theta, step_y, step_theta, "
                                "{} AS rollouts, {} AS exploration_variance FROM arrows ORDER BY "
                                "backend, learner, theta_y, theta_theta",
                                spec.landscape.arrow_rollouts, spec.landscape.arrow_variance),
                    (csv / "arrows.csv").string());
   store.export_csv(
-      "SELECT grp AS \"group\", source_backend, target_backend, policy, learner, seed, success, "
-      "cost FROM transfer "
-      "ORDER BY grp, source_backend, target_backend, learner, seed",
+      "SELECT grp AS \"group\", source_backend, target_backend, policy, learner, seed, substeps, "
+      "role, success, diverged, cost FROM transfer "
+      "ORDER BY grp, source_backend, target_backend, learner, seed, substeps",
       (csv / "transfer.csv").string());
   store.export_csv("SELECT backend, step, x, y, theta FROM filmstrip ORDER BY backend, step",
                    (csv / "filmstrip.csv").string());
@@ -686,9 +980,23 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
       }
     }
   }
+  if (spec.refinement.enabled) {
+    for (std::size_t i = 0; i < spec.refinement.points.size(); ++i) {
+      phase1.push_back(refine_unit(catalog, spec, i));
+    }
+  }
+  const bool probing =
+      spec.landscape.enabled && spec.refinement.enabled && spec.refinement.probe_samples > 0;
   if (spec.landscape.enabled) {
     for (const std::string& backend : spec.backends) {
-      phase1.push_back(landscape_unit(catalog, spec.landscape, backend));
+      phase1.push_back(landscape_unit(catalog, spec.landscape, backend, 0, "production"));
+      if (spec.refinement.enabled) {
+        for (const int n : spec.refinement.landscape_substeps) {
+          phase1.push_back(
+              landscape_unit(catalog, spec.landscape, backend, n,
+                             n == spec.refinement.reference_substeps ? "reference" : "ladder"));
+        }
+      }
       for (const std::string& learner : spec.landscape.arrow_learners) {
         phase1.push_back(arrow_unit(catalog, spec.landscape, backend, learner, spec.seeds.front()));
       }
@@ -699,6 +1007,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     for (const LearningGroup& g : spec.groups) {
       n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
     }
+    n += probing ? static_cast<long>(spec.backends.size()) : 0;
     return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
   }();
   const long total = static_cast<long>(phase1.size()) + phase2_count;
@@ -731,7 +1040,14 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
         }
       }
     }
-    complete = run_units(phase2, store, jobs, "transfer and filmstrip", done, total, start);
+    if (probing) {
+      for (const std::string& backend : spec.backends) {
+        if (!finished.count("probe/" + backend)) {
+          phase2.push_back(probe_unit(catalog, spec, backend, store));
+        }
+      }
+    }
+    complete = run_units(phase2, store, jobs, "transfer, probes and filmstrip", done, total, start);
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -753,7 +1069,8 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   inputs.description = spec.description;
   inputs.backends = spec.backends;
   for (const LearningGroup& g : spec.groups) {
-    inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners, g.sets});
+    inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners, g.sets,
+                             g.base.task->episode().substeps});
   }
   inputs.landscape = spec.landscape.enabled;
   inputs.landscape_text =
@@ -768,6 +1085,30 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
                 spec.landscape.arrow_granularity, spec.landscape.arrow_rollouts,
                 spec.landscape.arrow_variance, spec.landscape.experiment_path)
           : "";
+  if (spec.refinement.enabled) {
+    const RefinementSpec& f = spec.refinement;
+    ReportRefinement& rr = inputs.refinement;
+    rr.enabled = true;
+    rr.experiment_path = f.experiment_path;
+    rr.ladder = f.settings.substeps;
+    rr.points = f.points.size();
+    rr.tolerance = f.settings.tolerance;
+    rr.perturbation = f.settings.perturbation;
+    rr.samples = f.settings.samples;
+    const LearningProblem& grid = spec.landscape.enabled ? spec.landscape.base : f.base;
+    rr.production_substeps = grid.task->episode().substeps;
+    rr.reference_substeps = f.reference_substeps;
+    rr.probe_samples = f.probe_samples;
+    if (spec.landscape.enabled) {
+      rr.landscape_substeps = f.landscape_substeps;
+      rr.landscape_substeps.push_back(rr.production_substeps);
+      std::sort(rr.landscape_substeps.begin(), rr.landscape_substeps.end());
+    }
+    rr.control_period = grid.task->episode().control_period;
+    rr.clearance = grid.task->episode().clearance;
+  } else if (!spec.groups.empty()) {
+    inputs.refinement.control_period = spec.groups.front().base.task->episode().control_period;
+  }
   inputs.seeds = spec.seeds;
   inputs.figures_note = figures_note;
   inputs.wall_seconds = seconds;

@@ -20,7 +20,12 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 grep -q "## Learning: dmp" "$out/a/report.md" || fail "report has no learning table"
 grep -q "## The seed report's claims, checked" "$out/a/report.md" || fail "report has no claims"
 grep -q "Figures were not made" "$out/a/report.md" || fail "report does not say figures are missing"
-for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry; do
+grep -q "## Discretisation: what changes with the physics step" "$out/a/report.md" ||
+  fail "report has no Discretisation part"
+grep -q "### The value grid at both steps" "$out/a/report.md" || fail "report has no grid at both steps"
+grep -q "rerun at the reference step" "$out/a/report.md" || fail "report has no learned policies rerun"
+for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry refinement \
+  refinement_pairs probes; do
   [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
 done
 grep -q "## Learning: dmp_changed" "$out/a/report.md" || fail "report has no table for the second group"

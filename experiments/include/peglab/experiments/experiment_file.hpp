@@ -50,15 +50,19 @@ class ExperimentFile {
   std::optional<std::string> string(const std::string& table, const std::string& key) const;
   std::optional<std::int64_t> integer(const std::string& table, const std::string& key) const;
   std::optional<bool> boolean(const std::string& table, const std::string& key) const;
-  /// A string or an array of strings.
-  std::optional<std::vector<std::string>> strings(const std::string& table,
-                                                  const std::string& key) const;
+  /// A string or a non-empty array of strings (an empty one too with allow_empty).
+  std::optional<std::vector<std::string>> strings(const std::string& table, const std::string& key,
+                                                  bool allow_empty = false) const;
   /// An integer or an array of integers.
   std::optional<std::vector<std::int64_t>> integers(const std::string& table,
                                                     const std::string& key) const;
 
   /// A number or an array of numbers (integers are accepted as numbers).
   std::optional<std::vector<double>> reals(const std::string& table, const std::string& key) const;
+  /// A non-empty array of arrays of `width` finite numbers each (e.g. points [[a, b], ...]).
+  std::optional<std::vector<std::vector<double>>> real_rows(const std::string& table,
+                                                            const std::string& key,
+                                                            std::size_t width) const;
 
   /// Sets every scalar key of table onto params (numbers and booleans); a key params
   /// does not know, a wrong type or a value out of range is an InputError naming the

@@ -74,8 +74,12 @@ LearningProblem with_learner(const LearningProblem& problem, const ExperimentFil
 /// Rollouts of a problem's policy on one world (one per thread).
 class ProblemRollouts {
  public:
-  /// On backend (default: the problem's own) with that backend's settings.
-  explicit ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend = nullptr);
+  /// On backend (default: the problem's own) with that backend's settings, at substeps
+  /// physics steps per control step (0: the task's own).
+  explicit ProblemRollouts(const LearningProblem& problem, const BackendEntry* backend = nullptr,
+                           int substeps = 0);
+  /// On a world the caller made (e.g. a perturbed one), which must be empty.
+  ProblemRollouts(const LearningProblem& problem, std::unique_ptr<World> world, int substeps);
   /// One rollout with parameters theta and stream key; noise_free drops all exploration.
   RolloutSample run(const Eigen::VectorXd& theta, const StreamKey& key, bool noise_free);
   /// The trajectory of the last run.

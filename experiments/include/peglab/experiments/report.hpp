@@ -16,6 +16,24 @@ struct ReportGroup {
   std::string experiment_path;
   std::vector<std::string> learners;
   std::vector<std::string> sets;  ///< changes of the experiment file for this group
+  int substeps = 0;               ///< its physics substeps per control step
+};
+
+/// The suite's refinement study, as the report needs it (empty when there is none).
+struct ReportRefinement {
+  bool enabled = false;
+  std::string experiment_path;
+  std::vector<int> ladder;  ///< substeps of the refined points
+  std::size_t points = 0;
+  double tolerance = 0.0;
+  double perturbation = 0.0;
+  int samples = 0;
+  int production_substeps = 0;  ///< the landscape experiment's own step
+  int reference_substeps = 0;
+  std::vector<int> landscape_substeps;  ///< every step of the value grid, its own included
+  int probe_samples = 0;
+  double control_period = 0.0;
+  double clearance = 0.0;  ///< the task's, 0 if it declares none
 };
 
 struct ReportInputs {
@@ -27,6 +45,7 @@ struct ReportInputs {
   bool landscape = false;
   std::string landscape_text;
   std::vector<std::uint64_t> seeds;
+  ReportRefinement refinement;
   std::string figures_note;  ///< empty when the figures were made
   std::string figures_dir;   ///< where the PNGs are, to link those that exist
   double wall_seconds = 0.0;
