@@ -109,20 +109,20 @@ TEST_CASE("real_task_fd_lowers_the_cost_of_the_seed_dmp_problem_and_learns") {
 
 TEST_CASE("real_task_without_the_stop_rule_the_run_goes_on_and_notes_its_first_success") {
   // stop_when_learned = false: FD (the same run for every seed) first succeeds at
-  // iteration 21 after 84 rollouts, as above, then runs on to max_iterations
+  // iteration 24 after 96 rollouts, as above, then runs on to max_iterations
   LearningProblem problem = problem_from("seed_dmp.toml", "fd", 1);
   problem.stop_when_learned = false;
-  problem.max_iterations = 25;
+  problem.max_iterations = 28;
   const LearningResult run = run_learning(problem, {});
   CHECK(run.learned);
-  REQUIRE(run.records.size() == 26u);  // iterations 0-25
+  REQUIRE(run.records.size() == 29u);  // iterations 0-28
   REQUIRE(run.first_success() != nullptr);
-  CHECK(run.first_success()->iteration == 21);
-  CHECK(run.first_success()->rollouts == 84);
-  CHECK(run.rollouts == 100);
-  CHECK(run.first_success() == &run.records[21]);
-  CHECK(run.records[21].success);
-  CHECK_FALSE(run.records[20].success);
+  CHECK(run.first_success()->iteration == 24);
+  CHECK(run.first_success()->rollouts == 96);
+  CHECK(run.rollouts == 112);
+  CHECK(run.first_success() == &run.records[24]);
+  CHECK(run.records[24].success);
+  CHECK_FALSE(run.records[23].success);
 }
 
 TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns") {
