@@ -40,6 +40,12 @@ ExperimentFile ExperimentFile::parse(const std::string& text, const std::string&
   return ExperimentFile(path, std::move(impl));
 }
 
+std::string ExperimentFile::canonical() const {
+  std::ostringstream out;
+  out << toml::toml_formatter(impl_->root, toml::format_flags::none);
+  return out.str();
+}
+
 namespace {
 
 const toml::table* find_table(const toml::table& root, const std::string& dotted) {

@@ -495,13 +495,16 @@ std::string discretisation_section(const ResultStore& store, const ReportInputs&
         const Overlap op = overlap(production[ea], production[ec]);
         const Overlap orf = overlap(reference[ea], reference[ec]);
         const double p = op.value(), q = orf.value();
+        const int differ_ref = orf.either - orf.both;
         const char* verdict =
             std::isnan(p) || std::isnan(q) ? "no estimate"
-            : q < 0.95 ? "they differ at the reference step too: a model difference, unless the "
-                         "reference step has not converged there either (see the grid ladder "
-                         "and the refined episodes)"
-            : p < 0.95 ? "the difference vanishes when dt is refined: discretisation"
-                       : "they agree at both steps";
+            : q < 0.95 && differ_ref > 1
+                ? "they differ at the reference step too: a model difference, unless the "
+                  "reference step has not converged there either (see the grid ladder and "
+                  "the refined episodes)"
+            : p < 0.95 && q >= 0.95 ? "the difference vanishes when dt is refined: discretisation"
+            : q < 0.95              ? "they differ by one grid point at the reference step"
+                                    : "they agree at both steps";
         line(fmt::format("| {} / {} | {} | {} | {} |", ea, ec, overlap_text(op), overlap_text(orf),
                          verdict));
       }
@@ -579,36 +582,50 @@ std::string discretisation_section(const ResultStore& store, const ReportInputs&
       }
       if (best.empty() || most - least < 2) continue;  // within a seed: no difference
       std::string evidence;
+      int grid_differ = 0;
       if (grids) {
         const Overlap o = overlap(reference[best], reference[worst]);
+        grid_differ = o.either - o.both;
         evidence += fmt::format("success regions of {} and {} at the reference step overlap {}",
                                 best, worst, overlap_text(o));
       }
+      // the policies learned on `best`: how many still succeed there at the reference step,
+      // and of those, how many on `worst`
       const auto moved = store.query(fmt::format(
-          "SELECT COUNT(*), COALESCE(SUM(success), 0) FROM transfer WHERE grp = '{}' AND "
-          "learner = '{}' AND source_backend = '{}' AND target_backend = '{}' AND role = "
+          "SELECT COUNT(*), COALESCE(SUM(s.success), 0), COALESCE(SUM(s.success * t.success), 0) "
+          "FROM transfer s JOIN transfer t ON t.grp = s.grp AND t.learner = s.learner AND "
+          "t.seed = s.seed AND t.source_backend = s.source_backend AND t.role = s.role AND "
+          "t.target_backend = '{}' WHERE s.grp = '{}' AND s.learner = '{}' AND "
+          "s.source_backend = '{}' AND s.target_backend = s.source_backend AND s.role = "
           "'reference'",
-          g.name, l, best, worst));
+          worst, g.name, l, best));
       const int n = moved.empty() ? 0 : std::stoi(moved[0][0]);
-      const int ok = moved.empty() ? 0 : std::stoi(moved[0][1]);
+      const int own = moved.empty() ? 0 : std::stoi(moved[0][1]);
+      const int both = moved.empty() ? 0 : std::stoi(moved[0][2]);
       if (n > 0) {
         evidence += fmt::format(
-            "{}policies learned on {} succeed on {} at the reference step "
-            "{}/{}",
-            evidence.empty() ? "" : "; ", best, worst, ok, n);
+            "{}of the {} policies learned on {}, {} still succeed there at the reference step "
+            "and {} of those on {}",
+            evidence.empty() ? "" : "; ", n, best, own, both, worst);
       }
-      const bool physics_agrees = grids &&
-                                  overlap(reference[best], reference[worst]).value() >= 0.95 &&
-                                  (n == 0 || 2 * ok >= n);
-      differences += fmt::format(
-          "- group {}, {}: learned on {} — {}. {}.\n", g.name, l, rates,
-          evidence.empty() ? "no refinement data" : evidence,
-          !grids ? "Without the value grid at the reference step this cannot be split"
-          : physics_agrees
-              ? "The engines agree on which policies succeed once the step is refined: the "
-                "difference is in the learner's path over each engine's cost surface, not in "
-                "the success region"
-              : "The engines disagree at the reference step too: a model difference");
+      std::string verdict;
+      if (n > 0 && own == 0) {
+        verdict = "What was learned on " + best +
+                  " does not succeed there at the reference step either: the difference is "
+                  "discretisation (a success that exists only at the coarser step)";
+      } else if (!grids) {
+        verdict = "Without the value grid at the reference step this cannot be split";
+      } else if (grid_differ <= 1 && 2 * both >= own) {
+        verdict =
+            "The engines agree, within one grid point, on where the task succeeds once the "
+            "step is refined, and what still succeeds on " +
+            best + " succeeds on " + worst +
+            ": the difference is in the learner's path over each engine's cost surface";
+      } else {
+        verdict = "The engines disagree at the reference step too: a model difference";
+      }
+      differences += fmt::format("- group {}, {}: learned on {} — {}. {}.\n", g.name, l, rates,
+                                 evidence.empty() ? "no refinement data" : evidence, verdict);
     }
   }
   if (!differences.empty()) {

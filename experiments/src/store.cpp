@@ -1,9 +1,17 @@
 #include "peglab/experiments/store.hpp"
 
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 
 #include "peglab/core/errors.hpp"
 
@@ -59,6 +67,33 @@ std::string format_text(sqlite3_stmt* stmt, int column) {
 }
 
 }  // namespace
+
+FolderLock::FolderLock(const std::string& folder) {
+  const std::string path = folder + "/.peglab.lock";
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw InputError("cannot lock the results folder '" + folder + "': " + std::strerror(errno));
+  }
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char holder[128] = {};
+    const ssize_t n = pread(fd_, holder, sizeof holder - 1, 0);
+    std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "another process";
+    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+    close(fd_);
+    fd_ = -1;
+    throw InputError("the results folder '" + folder + "' is in use by another peglab (" + who +
+                     "): one writer per folder; wait for it, or use another --out");
+  }
+  const std::string me = fmt::format("pid {} since {:%Y-%m-%d %H:%M:%S} UTC\n",
+                                     static_cast<long>(getpid()), fmt::gmtime(std::time(nullptr)));
+  if (ftruncate(fd_, 0) != 0 || pwrite(fd_, me.data(), me.size(), 0) < 0) {
+    // the lock holds without the note; only the message to a second writer is poorer
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) close(fd_);  // releases the lock
+}
 
 struct ResultStore::Impl {
   sqlite3* db = nullptr;

@@ -21,6 +21,7 @@
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/process.hpp"
 #include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/report.hpp"
 #include "peglab/experiments/store.hpp"
@@ -80,6 +81,9 @@ struct SuiteSpec {
   RefinementSpec refinement;
   int filmstrip_frames = 8;
   std::string filmstrip_group;  ///< learning group whose learned policy is drawn
+  /// every input that determines results, as (what it is, its canonical text): the suite
+  /// file, and each experiment file as a group, the landscape or the refinement uses it
+  std::vector<std::pair<std::string, std::string>> inputs;
 };
 
 std::string read_text(const std::string& path) {
@@ -333,6 +337,19 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                    [&](const LearningGroup& g) { return g.name == spec.filmstrip_group; })) {
     throw InputError(file.where("filmstrip", "group") + "no [learning." + spec.filmstrip_group +
                      "] in this suite");
+  }
+  spec.inputs.emplace_back("the suite file '" + path + "'", file.canonical());
+  for (const LearningGroup& g : spec.groups) {
+    spec.inputs.emplace_back("'" + g.experiment_path + "' (named by [learning." + g.name + "])",
+                             g.experiment->canonical());
+  }
+  if (spec.landscape.enabled) {
+    spec.inputs.emplace_back("'" + spec.landscape.experiment_path + "' (named by [landscape])",
+                             spec.landscape.experiment->canonical());
+  }
+  if (spec.refinement.enabled) {
+    spec.inputs.emplace_back("'" + spec.refinement.experiment_path + "' (named by [refinement])",
+                             spec.refinement.experiment->canonical());
   }
   return spec;
 }
@@ -911,7 +928,8 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
   if (film != nullptr) write_geometry(*film->base.task, (csv / "geometry.csv").string());
 }
 
-// Runs the figure script; returns what to say in the report about the figures.
+// Runs the figure script (an argument vector, no shell: any path works); returns what to
+// say in the report about the figures.
 std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs::path& out) {
   // default: plots/plot_suite.py beside the suite file, else the one of this source tree
   fs::path script = args.plot_script;
@@ -919,15 +937,15 @@ std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs:
     script = fs::path(spec.path).parent_path() / "plots" / "plot_suite.py";
     if (!fs::exists(script)) script = PEGLAB_PLOT_SCRIPT;
   }
-  const std::string command =
-      fmt::format("'{}' '{}' --csv '{}' --figures '{}'", args.python, script.string(),
-                  (out / "csv").string(), (out / "figures").string());
+  const std::vector<std::string> argv = {args.python, script.string(),
+                                         "--csv",     (out / "csv").string(),
+                                         "--figures", (out / "figures").string()};
+  const std::string command = shell_quoted(argv);
   if (!fs::exists(script)) {
     return "the figure script " + script.string() +
            " was not found; to make the figures run: " + command;
   }
-  const std::string check = fmt::format("'{}' -c 'import matplotlib' >/dev/null 2>&1", args.python);
-  if (std::system(check.c_str()) != 0) {
+  if (run_program({args.python, "-c", "import matplotlib"}, true, &g_stop) != 0) {
     return fmt::format(
         "matplotlib is not available to {} (Debian: apt-get install python3-matplotlib); the "
         "data are in csv/; to make the figures run: {}",
@@ -935,10 +953,40 @@ std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs:
   }
   fmt::print("figures: {}\n", command);
   std::fflush(stdout);  // before the script writes to the same stream
-  if (std::system(command.c_str()) != 0) {
+  if (run_program(argv, false, &g_stop) != 0) {
     return "the figure script failed; the data are in csv/; rerun: " + command;
   }
   return "";
+}
+
+// --resume may only finish what the same inputs started: the suite file and every
+// experiment file it names, compared as parsed (comments and layout do not count), and the
+// peglab version. Stores made before inputs were recorded are checked on the suite file.
+void check_same_inputs(const ResultStore& store, const SuiteSpec& spec, const std::string& out) {
+  const std::string version = store.meta("peglab_version");
+  if (!version.empty() && version != PEGLAB_VERSION) {
+    throw InputError(
+        fmt::format("the results in '{}' were made by peglab {}, this is {}: finish them with that "
+                    "version, or use another --out",
+                    out, version, PEGLAB_VERSION));
+  }
+  bool recorded = false;
+  for (const auto& [name, canonical] : spec.inputs) {
+    const std::string stored = store.meta("input " + name);
+    if (stored.empty()) continue;
+    recorded = true;
+    if (stored != canonical) {
+      throw InputError(fmt::format(
+          "{} changed since the results in '{}' were made from it: resume with the same "
+          "inputs, or use another --out",
+          name, out));
+    }
+  }
+  const std::string stored_text = store.meta("suite_file");
+  if (!recorded && !stored_text.empty() && stored_text != spec.text) {
+    throw InputError("'" + spec.path + "' differs from the suite file the results in '" + out +
+                     "' were made from: resume with the same file");
+  }
 }
 
 }  // namespace
@@ -947,19 +995,25 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   const SuiteSpec spec = load_suite(catalog, args.file);  // every input error before any run
   const fs::path out(args.out);
   const fs::path store_path = out / "results.sqlite";
+  std::error_code error;
+  if (fs::exists(out, error) && !fs::is_directory(out, error)) {
+    throw InputError("--out '" + out.string() + "' exists and is not a folder");
+  }
+  fs::create_directories(out, error);
+  if (error) {
+    throw InputError("--out '" + out.string() + "': cannot create the folder: " + error.message());
+  }
+  const FolderLock lock(out.string());  // before anything is read or written there
   if (fs::exists(store_path) && !args.resume) {
     throw InputError("'" + store_path.string() +
                      "' already holds results: use --resume to finish them, or another --out");
   }
-  fs::create_directories(out);
   ResultStore store(store_path.string());
-  const std::string stored_text = store.meta("suite_file");
-  if (args.resume && !stored_text.empty() && stored_text != spec.text) {
-    throw InputError("'" + args.file + "' differs from the suite file the results in '" +
-                     out.string() + "' were made from: resume with the same file");
-  }
+  if (args.resume) check_same_inputs(store, spec, out.string());
   store.set_meta("suite_file", spec.text);
   store.set_meta("suite_path", spec.path);
+  for (const auto& [name, canonical] : spec.inputs) store.set_meta("input " + name, canonical);
+  store.set_meta("peglab_version", PEGLAB_VERSION);
 
   const int jobs = args.jobs > 0
                        ? args.jobs

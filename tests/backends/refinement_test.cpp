@@ -167,9 +167,9 @@ TEST_CASE("the_peg_jam_converges_under_refinement_at_its_measured_order") {
   // The peg task's PD episode (it jams at the slot mouth: sliding and wedging contacts)
   // on a ladder of physics steps: the outcome is the same at every step and the
   // trajectory converges to within 2 cm of the finest by 128 substeps. Measured observed
-  // orders (peglab refine --policy pd --substeps 16,32,64,128,256): Box2D 1.00, MuJoCo
-  // 1.00 (the first-order integrators), Bullet 0.47 (its persistent contact points move
-  // the wedge's lever arm; README "Physics step"); the bounds leave room around those.
+  // orders (peglab refine --policy pd --substeps 16,32,64,128,256): Box2D 1.00, Bullet
+  // 0.98, MuJoCo 1.00, the engines' first-order integrators (with Bullet's contact
+  // breaking threshold at its 0.02 it was 0.47: README "Physics step").
   const PegInsertionTask task{PegInsertionConfig{}};
   const EpisodeRunner run = [&](const std::string&, int substeps, double, int) {
     RolloutRunner runner(new_world(), task, substeps);
@@ -190,8 +190,8 @@ TEST_CASE("the_peg_jam_converges_under_refinement_at_its_measured_order") {
   for (const Rung& r : e.rungs) CHECK(r.outcome == Outcome::failure);
   CHECK(e.verdict == "converged");
   CHECK(e.converged_substeps() <= 128);
-  CHECK(e.order >= 0.35);
-  CHECK(e.order <= 1.5);
+  CHECK(e.order >= 0.8);
+  CHECK(e.order <= 1.2);
 }
 
 }  // namespace peglab

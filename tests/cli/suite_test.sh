@@ -80,6 +80,37 @@ printf '[suite]\nbackends = ["nosuch"]\n' >"$out/bad2.toml"
 [ $? = 2 ] || fail "unknown backend did not exit 2"
 grep -q "bad2.toml:2: unknown backend 'nosuch'" "$out/e.log" || fail "unknown backend message: $(cat "$out/e.log")"
 
+# --resume refuses a changed input, naming it: the experiment file a group uses
+cp "$suite" "$out/resume_suite.toml"
+cp "$here/mini_dmp.toml" "$out/mini_dmp.toml"
+"$peglab" suite "$out/resume_suite.toml" --out "$out/h" --jobs 2 --python /bin/false >"$out/h1.log" 2>&1 ||
+  fail "suite for the resume check exited $?"
+sed -i 's/^max_iterations = 4/max_iterations = 5/' "$out/mini_dmp.toml"
+"$peglab" suite "$out/resume_suite.toml" --out "$out/h" --resume --python /bin/false >"$out/h2.log" 2>&1
+[ $? = 2 ] || fail "--resume after an experiment file changed did not exit 2"
+grep -q "mini_dmp.toml' (named by \[learning.dmp\]) changed since the results" "$out/h2.log" ||
+  fail "changed-input message: $(cat "$out/h2.log")"
+# ... but a comment is not an input
+cp "$here/mini_dmp.toml" "$out/mini_dmp.toml"
+printf '# a comment does not change what runs\n' >>"$out/mini_dmp.toml"
+"$peglab" suite "$out/resume_suite.toml" --out "$out/h" --resume --python /bin/false >"$out/h3.log" 2>&1 ||
+  fail "--resume after a comment was added exited $? ($(tail -2 "$out/h3.log"))"
+
+# one writer per results folder: a second suite on a folder in use exits 2 at once
+"$peglab" suite "$suite" --out "$out/k" --jobs 1 --python /bin/false >"$out/k1.log" 2>&1 &
+first=$!
+for _ in $(seq 1 100); do [ -s "$out/k/.peglab.lock" ] && break; sleep 0.05; done
+"$peglab" suite "$suite" --out "$out/k" --resume --python /bin/false >"$out/k2.log" 2>&1
+[ $? = 2 ] || fail "a second suite on a folder in use did not exit 2"
+grep -q "is in use by another peglab (pid $first" "$out/k2.log" || fail "lock message: $(cat "$out/k2.log")"
+wait "$first" || fail "the first suite exited $? while a second was refused"
+
+# --out that is a file: exit 2 before anything runs
+: >"$out/a_file"
+"$peglab" suite "$suite" --out "$out/a_file" >"$out/m.log" 2>&1
+[ $? = 2 ] || fail "--out naming a file did not exit 2"
+grep -q "exists and is not a folder" "$out/m.log" || fail "--out file message: $(cat "$out/m.log")"
+
 # with figures, when matplotlib is there
 if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   "$peglab" suite "$suite" --out "$out/f" --jobs 2 >"$out/f.log" 2>&1 || fail "suite f exited $?"
@@ -87,6 +118,13 @@ if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
     [ -s "$out/f/figures/$fig.png" ] || fail "figures/$fig.png missing"
     grep -q "figures/$fig.png" "$out/f/report.md" || fail "report does not link $fig.png"
   done
+  # no shell: a folder named with quotes, spaces, a ';' command and non-ASCII letters works
+  # end to end and runs nothing it names
+  odd="$out/inj';touch INJECTED;' it's a tést"
+  (cd "$out" && "$peglab" suite "$suite" --out "$odd" --jobs 2 >"$out/n.log" 2>&1) ||
+    fail "suite with an odd --out exited $? ($(tail -3 "$out/n.log"))"
+  [ -e "$out/INJECTED" ] && fail "a quote in --out ran a shell command"
+  [ -s "$odd/figures/fig5_dmp.png" ] || fail "no figures under an odd --out: $(tail -3 "$out/n.log")"
 fi
 
 if [ "$failures" -ne 0 ]; then

@@ -8,10 +8,11 @@
 //
 // and cannot drift from the files (their comments say why each setting differs from the
 // seed's Tables 1-2). The numbers in the comments were measured with that command
-// (Debian 12, Box2D 2.4.1, Release). The DMP problem's success region is a narrow valley
-// in (theta_y, theta_theta) (README "Calibration"), so a gradient learner's run is
-// sensitive to everything that moves its path; the budgets leave some room, and the
-// comments give the many-seed statistics the fixed seeds were taken from.
+// (Debian 12, Box2D 2.4.1, Release) at the default physics step (32 substeps); the seeds
+// 1-10 statistics are the full suite's Box2D rows (experiments/seed_reproduction.toml). The DMP
+// problem's success region is a narrow valley in (theta_y, theta_theta) (README "Calibration"), so
+// a gradient learner's run is sensitive to everything that moves its path; the budgets leave some
+// room, and the comments give the many-seed statistics the fixed seeds were taken from.
 //
 // A diverged noise-free rollout has an infinite recorded cost, so "the cost went down"
 // cannot be satisfied by a rollout that blew up.
@@ -49,13 +50,13 @@ double final_cost(const LearningResult& r) { return r.records.back().noise_free_
 
 }  // namespace
 
-// The start, theta = 0, is the PD controller, which jams (noise-free cost 141440, README
+// The start, theta = 0, is the PD controller, which jams (noise-free cost 141681, README
 // "Calibration"); every DMP run below starts there.
 
 TEST_CASE("real_task_pi2_learns_the_seed_dmp_problem") {
-  // Measured, seeds 1-10: learned on 10/10 in 665-1640 rollouts (9 within 300
-  // iterations), median 858, quartiles 819-1073. Seed 1: 174 iterations, 870 rollouts,
-  // cost 141440 -> 47662.
+  // Measured, seeds 1-10: learned on 9/10 within 400 iterations, in 630-1440 rollouts,
+  // median 975, quartiles 870-1150 (seed 3 not). Seed 1: 174 iterations, 870 rollouts,
+  // cost 141681 -> 47620.
   const LearningResult run = run_learning(problem_from("seed_dmp.toml", "pi2", 1), {});
   CHECK(initial_cost(run) > 1e5);
   CHECK(run.learned);
@@ -78,10 +79,10 @@ TEST_CASE("real_task_pi2_learns_with_three_bases_per_dof") {
 
 TEST_CASE("real_task_reinforce_learns_the_seed_dmp_problem") {
   // Measured with seed_dmp.toml's settings (max_step 0.02; the file's comment says why):
-  // seeds 1-60 learned on 60/60, median 263 rollouts; seeds 1-10 in 130-570, median 293.
-  // Seed 1: 69 iterations, 345 rollouts, cost 141440 -> 38745; seed 2: 114 iterations,
-  // 570 rollouts, cost -> 33536. Without max_step, seeds 1-20 learn on 17 (seed 14 is
-  // thrown to theta ~ (-15, 6) at iteration 11 and never learns).
+  // seeds 1-10 learned on 10/10 in 105-750 rollouts, median 385, quartiles 274-484
+  // (REINFORCE_SIXTY). Seed 1: 54 iterations, 270 rollouts, cost 141681 -> 46833; seed 2:
+  // 96 iterations, 480 rollouts, cost -> 34932. Without max_step, seeds 1-10 learn on 3
+  // (the others are thrown far off and diverge: suite group dmp_seed_updates).
   for (const std::uint64_t seed : {1u, 2u}) {
     CAPTURE(seed);
     const LearningResult run = run_learning(problem_from("seed_dmp.toml", "reinforce", seed), {});
@@ -93,9 +94,8 @@ TEST_CASE("real_task_reinforce_learns_the_seed_dmp_problem") {
 
 TEST_CASE("real_task_fd_lowers_the_cost_of_the_seed_dmp_problem_and_learns") {
   // FD runs the DMP without noise and perturbs along the axes, so its run is the same for
-  // every seed. Measured: the noise-free cost falls from 141440 to 141062 in 5 iterations
-  // (20 rollouts), and the task is learned after 21 iterations (84 rollouts), cost 49407,
-  // theta = (0.148, -0.199).
+  // every seed. Measured: the noise-free cost falls from 141681 to 141359 in 5 iterations
+  // (20 rollouts), and the task is learned after 24 iterations (96 rollouts), cost 48489.
   LearningProblem early = problem_from("seed_dmp.toml", "fd", 1);
   early.max_iterations = 5;
   const LearningResult first = run_learning(early, {});
@@ -126,8 +126,8 @@ TEST_CASE("real_task_without_the_stop_rule_the_run_goes_on_and_notes_its_first_s
 }
 
 TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns") {
-  // Measured, seeds 1-10: learned on 10/10 in 5-495 rollouts, median 33, quartiles
-  // 14-49. Seed 1: 5 iterations, 25 rollouts, cost 13786 -> 9938.
+  // Measured, seeds 1-10: learned on 10/10 in 5-50 rollouts, median 30, quartiles 18-35.
+  // Seed 1: 6 iterations, 30 rollouts, cost 13853 -> 10334.
   LearningProblem problem = problem_from("seed_linear.toml", "reinforce", 1);
   problem.max_iterations = 20;
   const LearningResult run = run_learning(problem, {});
@@ -138,8 +138,8 @@ TEST_CASE("real_task_reinforce_lowers_the_cost_of_the_linear_policy_and_learns")
 
 TEST_CASE("real_task_fd_lowers_the_cost_of_the_linear_policy") {
   // Measured (the same for every seed): 36 rollouts per iteration (18 parameters); the
-  // noise-free cost falls from 13786 to 12567, 11590, 11179, 11015, 10931 in 5
-  // iterations (180 rollouts), then stays near 10750 without learning (100 iterations).
+  // noise-free cost falls from 13853 to 12586, 11605, 11195, 11035, 10930 in 5
+  // iterations (180 rollouts), then stays near 10800 without learning (40 iterations).
   LearningProblem problem = problem_from("seed_linear.toml", "fd", 1);
   problem.max_iterations = 5;
   const LearningResult run = run_learning(problem, {});

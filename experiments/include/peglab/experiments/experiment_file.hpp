@@ -26,6 +26,11 @@ class ExperimentFile {
 
   const std::string& path() const { return path_; }
 
+  /// The file's content as TOML rewritten from what was parsed (with any set() applied):
+  /// comments, spacing and number spelling do not change it, a value does. What a suite
+  /// store keeps of each input, so that --resume notices a changed one.
+  std::string canonical() const;
+
   /// A command-line override "table.key=value" (dotted tables: "learner.pi2.h=5"), set
   /// as if the file said it. The value is read as TOML ("5", "1e-6", "true", "[1, 2]",
   /// "\"bullet\""); anything else is taken as a string, so "experiment.backend=bullet"

@@ -21,6 +21,20 @@ struct StoreRows {
   std::vector<StoreRow> rows;
 };
 
+/// One writer per results folder: an exclusive lock (flock) on DIR/.peglab.lock, held for
+/// the life of this object and released by the kernel whatever ends the process. A second
+/// suite on the same folder gets an InputError at once naming the holder's pid.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 class ResultStore {
  public:
   /// Opens (creating if needed) path and its schema.
