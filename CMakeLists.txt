@@ -23,8 +23,10 @@ option(PEGLAB_BUILD_BENCHMARKS "Build peglab-bench (Google Benchmark)" ${PEGLAB_
 
 set(CMAKE_CXX_EXTENSIONS OFF)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(PeglabTarget)
 include(PeglabEngines)
+include(PeglabPlugin)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -35,10 +37,27 @@ add_subdirectory(tasks/peg_insertion)
 add_subdirectory(tasks/push_box)
 add_subdirectory(policies)
 add_subdirectory(learners)
+add_subdirectory(plugin)
 add_subdirectory(experiments)
+add_subdirectory(cli)
+
+# The installed package: find_package(peglab CONFIG) gives peglab::<folder> targets
+# (cmake/peglabConfig.cmake.in) and peglab_add_plugin() (cmake/PeglabPlugin.cmake).
+include(CMakePackageConfigHelpers)
+set(PEGLAB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/peglab)
+install(EXPORT peglabTargets NAMESPACE peglab:: DESTINATION ${PEGLAB_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/peglabConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/peglabConfig.cmake INSTALL_DESTINATION ${PEGLAB_INSTALL_CMAKEDIR})
+# SameMinorVersion: the plugin ABI may change with any minor version before 1.0
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/peglabConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/peglabConfig.cmake ${PROJECT_BINARY_DIR}/peglabConfigVersion.cmake
+              cmake/PeglabPlugin.cmake
+        DESTINATION ${PEGLAB_INSTALL_CMAKEDIR})
 
 if(PEGLAB_BUILD_TESTS)
   enable_testing()
+  add_subdirectory(examples/plugin)
   add_subdirectory(tests)
 endif()
 

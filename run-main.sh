@@ -19,7 +19,7 @@ if [ "${1:-}" = "--full" ]; then
 fi
 "$here/scripts/install-deps.sh"
 "$here/scripts/build.sh"
-peglab="${BUILD_DIR:-$here/build}/experiments/peglab"
+peglab="${BUILD_DIR:-$here/build}/cli/peglab"
 "$peglab" list
 echo
 if [ -e "$out/results.sqlite" ] && [[ " $* " != *" --resume "* ]]; then

@@ -25,3 +25,31 @@ function(peglab_configure_target target)
     endif()
   endif()
 endfunction()
+
+# peglab_library(<target> <export-name>): a peglab library as the installed package sees it.
+# Shared, so that one copy of the registries and the exception types serves the program and
+# every plugin it loads (a static copy in a plugin would have its own). Its include/ folder
+# is the public interface in the build tree and in the prefix; the target is installed into
+# the peglabTargets export set as peglab::<export-name> (cmake/peglabConfig.cmake.in).
+function(peglab_library target export_name)
+  get_target_property(type ${target} TYPE)
+  if(NOT type STREQUAL "SHARED_LIBRARY")
+    message(FATAL_ERROR "peglab_library(${target}): declare it with add_library(${target} SHARED ...)")
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+  # INSTALL_RPATH $ORIGIN: a library finds the peglab libraries it needs beside itself (the
+  # executable's own RPATH serves only the libraries it links directly)
+  set_target_properties(${target} PROPERTIES
+    EXPORT_NAME ${export_name}
+    INSTALL_RPATH "$ORIGIN"
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  peglab_configure_target(${target})
+  install(TARGETS ${target} EXPORT peglabTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()

@@ -1,7 +1,7 @@
 # peglab::learners - policy-search learners behind one ask/tell interface (FD, REINFORCE,
 # PI^2, and PI^BB and CEM as one Gaussian search), which see only numbers (RolloutSample), and the adapters (samples, costs) that
 # turn a policy's trajectory into those numbers.
-add_library(peglab_learners
+add_library(peglab_learners SHARED
   src/common.cpp
   src/finite_differences.cpp
   src/reinforce.cpp
@@ -11,7 +11,6 @@ add_library(peglab_learners
   src/samples.cpp
   src/builtin.cpp)
 add_library(peglab::learners ALIAS peglab_learners)
-target_include_directories(peglab_learners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peglab_learners PUBLIC peglab::core peglab::policies Eigen3::Eigen
                                       PRIVATE fmt::fmt)
-peglab_configure_target(peglab_learners)
+peglab_library(peglab_learners learners)

@@ -8,6 +8,7 @@ packages=(
   libbox2d-dev libbullet-dev libmujoco-dev libqhull-dev
   libeigen3-dev libfmt-dev libcli11-dev libtomlplusplus-dev libtbb-dev libsqlite3-dev doctest-dev
   libbenchmark-dev python3-matplotlib sqlite3
+  libssl-dev
   clang-format
 )
 

@@ -51,6 +51,19 @@ add_test(NAME cli_bad_inputs
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.toml ${PROJECT_SOURCE_DIR}/experiments 2000)
 add_subdirectory(learners)
 add_subdirectory(real_task)
+add_subdirectory(plugins)
+
+# Plugins loaded by the stock peglab (issue 11): --plugin, PEGLAB_PLUGIN_PATH and files'
+# plugins keys; origins in `peglab list`; refusals (ABI, duplicates, no entry point).
+add_test(NAME cli_plugins
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_test.sh $<TARGET_FILE:peglab>
+          $<TARGET_FILE:peglab_example_plugin> $<TARGET_FILE_DIR:peglab_test_duplicate_plugin>
+          ${CMAKE_CURRENT_BINARY_DIR}/plugin_out ${PROJECT_SOURCE_DIR})
+# The installed package: cmake --install into a scratch prefix, the example plugin built
+# against it with find_package(peglab), loaded by the installed peglab.
+add_test(NAME installed_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out ${CMAKE_CXX_COMPILER})
 
 add_test(NAME cli_suite
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_test.sh $<TARGET_FILE:peglab>

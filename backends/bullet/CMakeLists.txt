@@ -27,15 +27,14 @@ foreach(lib BulletDynamics BulletCollision LinearMath)
   list(APPEND _peglab_bullet_libs "${PEGLAB_BULLET_${lib}_LIBRARY}")
 endforeach()
 
-add_library(peglab_backend_bullet src/bullet_world.cpp)
+add_library(peglab_backend_bullet SHARED src/bullet_world.cpp)
 add_library(peglab::backend_bullet ALIAS peglab_backend_bullet)
-target_include_directories(peglab_backend_bullet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # SYSTEM: Bullet's own headers are not warning-clean under -Wall -Wextra -Wpedantic.
 target_include_directories(peglab_backend_bullet SYSTEM PRIVATE "${_peglab_bullet_include}")
 target_compile_definitions(peglab_backend_bullet PRIVATE BT_USE_DOUBLE_PRECISION)
 # Dynamics before Collision before LinearMath: the order static linking needs.
 target_link_libraries(peglab_backend_bullet PUBLIC peglab::core PRIVATE ${_peglab_bullet_libs})
-peglab_configure_target(peglab_backend_bullet)
+peglab_library(peglab_backend_bullet backend_bullet)
 
 # The raw engine loop that peglab-bench compares peglab's rollouts with (bench/).
 if(PEGLAB_BUILD_BENCHMARKS)

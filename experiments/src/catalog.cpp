@@ -1,6 +1,7 @@
 #include "peglab/experiments/catalog.hpp"
 
 #include "peglab/backends/builtin.hpp"
+#include "peglab/learners/builtin.hpp"
 #include "peglab/policies/builtin.hpp"
 #include "peglab/tasks/peg_insertion.hpp"
 #include "peglab/tasks/push_box.hpp"
@@ -13,6 +14,7 @@ Catalog builtin_catalog() {
   catalog.tasks.add(peg_insertion_task());
   catalog.tasks.add(push_box_task());
   register_builtin_policies(catalog.policies);
+  register_builtin_learners(catalog.learners);
   return catalog;
 }
 

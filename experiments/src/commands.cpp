@@ -9,18 +9,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
-#include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/plugins.hpp"
 #include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/settings.hpp"
 #include "peglab/experiments/suite.hpp"
+#include "peglab/plugin/loader.hpp"
 
 namespace peglab {
 namespace {
@@ -28,48 +30,6 @@ namespace {
 constexpr const char* kSetHelp =
     "key=value: a bare key sets a task parameter, policy.<key> a policy parameter, "
     "<backend>.<key> an engine setting (see `peglab list --params`)";
-
-void print_list(const Catalog& catalog, bool with_params) {
-  fmt::print("backends:\n");
-  for (const BackendEntry& b : catalog.backends.entries()) {
-    fmt::print("  {:<16} {}\n", b.name, b.description);
-    if (with_params && b.built) fmt::print("{}", b.default_settings().describe());
-  }
-  fmt::print("tasks:\n");
-  for (const TaskEntry& t : catalog.tasks.entries()) {
-    fmt::print("  {:<16} {}\n", t.name, t.description);
-    if (with_params) fmt::print("{}", t.default_params().describe());
-  }
-  fmt::print("policies:\n");
-  for (const PolicyEntry& p : catalog.policies.entries()) {
-    fmt::print("  {:<16} {}\n", p.name, p.description);
-    if (with_params) fmt::print("{}", p.default_params().describe());
-  }
-  fmt::print("learners (experiment files' [learner.<name>]):\n");
-  for (const LearnerEntry& l : builtin_learners().entries()) {
-    fmt::print("  {:<16} {}\n", l.name, l.description);
-    if (with_params) fmt::print("{}", l.default_params().describe());
-  }
-}
-
-struct RolloutArgs {
-  std::string task = "peg_insertion";
-  std::string backend = "box2d";
-  std::string policy = "pd";
-  std::vector<std::string> sets;
-  std::string out;
-  std::uint64_t seed = 0;
-};
-
-struct CompareArgs {
-  std::string task = "peg_insertion";
-  std::vector<std::string> backends;  // empty: every built backend
-  std::string policy = "pd";
-  std::vector<std::string> sets;
-  std::string out;
-  std::uint64_t seed = 0;
-  int repeats = 3;
-};
 
 constexpr const char* kTrajectoryColumns =
     "step,time,x,y,theta,vx,vy,omega,fx,fy,torque,contacts,max_penetration";
@@ -181,6 +141,8 @@ EpisodeOutcome run_episode(const Task& task, const PolicyEntry& policy_entry,
   }
   return out;
 }
+
+}  // namespace
 
 int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
   const TaskEntry& task_entry = catalog.tasks.at(args.task);
@@ -296,11 +258,52 @@ int run_compare(const Catalog& catalog, const CompareArgs& args) {
   return 0;
 }
 
-}  // namespace
+// Where an entry came from, for `peglab list`: built in, or the plugin's path
+template <class Entry>
+std::string origin_note(const Registry<Entry>& registry, const Entry& e) {
+  const std::string origin = registry.origin(e.name);
+  return origin == Registry<Entry>::kBuiltIn ? std::string() : "  [" + origin + "]";
+}
 
-int run_cli(int argc, char** argv) {
+void print_list(const Catalog& catalog, bool with_params) {
+  fmt::print("backends:\n");
+  for (const BackendEntry& b : catalog.backends.entries()) {
+    fmt::print("  {:<16} {}{}\n", b.name, b.description, origin_note(catalog.backends, b));
+    if (with_params && b.built) fmt::print("{}", b.default_settings().describe());
+  }
+  fmt::print("tasks:\n");
+  for (const TaskEntry& t : catalog.tasks.entries()) {
+    fmt::print("  {:<16} {}{}\n", t.name, t.description, origin_note(catalog.tasks, t));
+    if (with_params) fmt::print("{}", t.default_params().describe());
+  }
+  fmt::print("policies:\n");
+  for (const PolicyEntry& p : catalog.policies.entries()) {
+    fmt::print("  {:<16} {}{}\n", p.name, p.description, origin_note(catalog.policies, p));
+    if (with_params) fmt::print("{}", p.default_params().describe());
+  }
+  fmt::print("learners (experiment files' [learner.<name>]):\n");
+  for (const LearnerEntry& l : catalog.learners.entries()) {
+    fmt::print("  {:<16} {}{}\n", l.name, l.description, origin_note(catalog.learners, l));
+    if (with_params) fmt::print("{}", l.default_params().describe());
+  }
+  if (catalog.plugins.empty()) {
+    fmt::print("plugins: none loaded (entries above are built in)\n");
+  } else {
+    fmt::print("plugins (entries from one are marked [plugin PATH]; the others are built in):\n");
+    for (const PluginRecord& r : catalog.plugins) {
+      fmt::print("  {}\n    sha256 {}, named by {}\n", r.path, r.sha256, r.named_by);
+    }
+  }
+}
+
+int run_cli(int argc, char** argv, Catalog& catalog) {
   CLI::App app{"peglab: model-free policy search on planar contact tasks, on swappable engines"};
   app.require_subcommand(1);
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "load a plugin (shared library) before the command; repeatable. Also loaded: "
+                 "every plugin PEGLAB_PLUGIN_PATH names (':'-separated files or folders of "
+                 "*.so), and an experiment or suite file's plugins = [...]");
 
   bool with_params = false;
   CLI::App* list = app.add_subcommand("list", "list backends, tasks, policies and learners");
@@ -424,7 +427,13 @@ int run_cli(int argc, char** argv) {
   }
 
   try {
-    const Catalog catalog = builtin_catalog();
+    // every plugin before any name is looked up: an entry's address is fixed from here on
+    for (const std::string& path : plugin_paths) load_plugin(catalog, path, "--plugin");
+    if (const char* env = std::getenv("PEGLAB_PLUGIN_PATH"); env != nullptr) {
+      load_plugin_path(catalog, env);
+    }
+    if (learn->parsed()) load_experiment_plugins(catalog, learn_args.experiment, learn_args.sets);
+    if (suite->parsed()) load_suite_plugins(catalog, suite_args.file);
     if (list->parsed()) {
       print_list(catalog, with_params);
       return 0;

@@ -20,8 +20,8 @@ namespace peglab {
 namespace {
 
 const std::vector<std::string> kExperimentKeys = {
-    "task", "backend",        "policy",       "learner",           "seed",
-    "jobs", "max_iterations", "learned_dofs", "stop_when_learned", "description"};
+    "task",         "backend",           "policy",      "learner", "seed", "jobs", "max_iterations",
+    "learned_dofs", "stop_when_learned", "description", "plugins"};
 
 Dof dof_from_name(const ExperimentFile& file, const std::string& name) {
   if (name == "x") return Dof::x;
@@ -135,15 +135,6 @@ void resolve_policy(LearningProblem& p, const ExperimentFile& file) {
 
 }  // namespace
 
-const Registry<LearnerEntry>& builtin_learners() {
-  static const Registry<LearnerEntry> registry = [] {
-    Registry<LearnerEntry> r{"learner"};
-    register_builtin_learners(r);
-    return r;
-  }();
-  return registry;
-}
-
 const ParamSet& LearningProblem::settings_for(const std::string& name) const {
   for (const auto& [backend_name, settings] : all_backend_settings) {
     if (backend_name == name) return settings;
@@ -156,7 +147,7 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   file.require_subtables_in("", {"experiment", "task", "policy", "learner", "backend", "cost"});
   file.require_keys_in("", {});
   file.require_keys_in("experiment", kExperimentKeys);
-  file.require_subtables_in("learner", names_of(builtin_learners()));
+  file.require_subtables_in("learner", names_of(catalog.learners));
   file.require_subtables_in("backend", names_of(catalog.backends));
   // keys directly in [learner] or [backend] belong in one of their sub-tables
   file.require_keys_in("learner", {});
@@ -166,11 +157,12 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   for (const std::string& name : file.subtables("learner")) file.require_leaf("learner." + name);
   for (const std::string& name : file.subtables("backend")) file.require_leaf("backend." + name);
   for (const std::string& name : file.subtables("policy")) {
-    if (builtin_learners().find(name) != nullptr) file.require_leaf("policy." + name);
+    if (catalog.learners.find(name) != nullptr) file.require_leaf("policy." + name);
   }
   (void)file.string("experiment", "description");  // only read by people, but a string
 
   LearningProblem p;
+  p.learners = &catalog.learners;
   p.task_name = file.string("experiment", "task").value_or("peg_insertion");
   p.backend_name =
       overrides.backend.value_or(file.string("experiment", "backend").value_or("box2d"));
@@ -208,7 +200,7 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   p.backend = &named("backend", !overrides.backend,
                      [&]() -> const BackendEntry& { return catalog.backends.at(p.backend_name); });
   p.learner = named("learner", !overrides.learner,
-                    [&]() -> const LearnerEntry& { return builtin_learners().at(p.learner_name); });
+                    [&]() -> const LearnerEntry& { return catalog.learners.at(p.learner_name); });
 
   ParamSet task_params = task_entry.default_params();
   file.apply("task", task_params);
@@ -241,7 +233,7 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   // every [learner.<name>] is checked, not only this run's, so a typo in another
   // learner's table is found now
   for (const std::string& name : file.subtables("learner")) {
-    ParamSet check = builtin_learners().at(name).default_params();
+    ParamSet check = catalog.learners.at(name).default_params();
     file.apply("learner." + name, check);
   }
   p.learner_params = p.learner.default_params();
@@ -257,7 +249,7 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
   file.apply("policy", p.policy_params, arrays);
   // every [policy.<learner>] is checked now, not only the one this run uses, so a suite
   // fails before its first run
-  file.require_subtables_in("policy", names_of(builtin_learners()));
+  file.require_subtables_in("policy", names_of(catalog.learners));
   std::vector<std::string> policy_tables = {"policy"};
   for (const std::string& learner : file.subtables("policy")) {
     policy_tables.push_back("policy." + learner);
@@ -306,7 +298,7 @@ LearningProblem with_learner(const LearningProblem& problem, const ExperimentFil
                              const std::string& learner) {
   LearningProblem p = problem;
   p.learner_name = learner;
-  p.learner = builtin_learners().at(learner);
+  p.learner = problem.learners->at(learner);
   p.learner_params = p.learner.default_params();
   file.apply("learner." + learner, p.learner_params);
   resolve_policy(p, file);

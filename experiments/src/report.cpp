@@ -702,6 +702,13 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
   for (const std::string& b : in.backends) backends += (backends.empty() ? "" : ", ") + b;
   line(fmt::format("- suite file: `{}`", in.suite_path));
   line(fmt::format("- engines: {}; seeds: {}", backends, seeds));
+  if (in.plugins.empty()) {
+    line("- plugins: none (built-in tasks, policies, learners and engines only)");
+  } else {
+    for (const auto& [plugin_path, sha256] : in.plugins) {
+      line(fmt::format("- plugin: `{}`, SHA-256 `{}`", plugin_path, sha256));
+    }
+  }
   line(fmt::format("- wall time of the last invocation: {:.0f} s with {} thread(s)",
                    in.wall_seconds, in.jobs));
   line(

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -86,6 +87,8 @@ struct SuiteSpec {
   /// every input that determines results, as (what it is, its canonical text): the suite
   /// file, and each experiment file as a group, the landscape or the refinement uses it
   std::vector<std::pair<std::string, std::string>> inputs;
+  /// every plugin the catalog loaded (--plugin, PEGLAB_PLUGIN_PATH, files' plugins keys)
+  std::vector<PluginRecord> plugins;
 };
 
 std::string read_text(const std::string& path) {
@@ -135,7 +138,7 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   for (const char* table : {"suite", "landscape", "filmstrip", "refinement"}) {
     file.require_leaf(table);
   }
-  file.require_keys_in("suite", {"description", "backends", "seeds"});
+  file.require_keys_in("suite", {"description", "backends", "seeds", "plugins"});
   file.require_keys_in("landscape",
                        {"experiment", "theta_y", "theta_theta", "granularity", "arrow_granularity",
                         "arrow_rollouts", "arrow_variance", "arrow_learners"});
@@ -208,9 +211,9 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     }
     g.learners = grid_keys(file, table, "learners", {g.base.learner_name});
     for (const std::string& l : g.learners) {
-      if (builtin_learners().find(l) == nullptr) {
+      if (catalog.learners.find(l) == nullptr) {
         throw InputError(file.where(table, "learners") + "unknown learner '" + l +
-                         "'; known learners: " + builtin_learners().known_names());
+                         "'; known learners: " + catalog.learners.known_names());
       }
     }
     require_unique(file, table, "learners", g.learners);
@@ -285,9 +288,9 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     // an empty list: the value grid without arrows
     l.arrow_learners = file.strings("landscape", "arrow_learners", true).value_or(l.arrow_learners);
     for (const std::string& name : l.arrow_learners) {
-      if (builtin_learners().find(name) == nullptr) {
+      if (catalog.learners.find(name) == nullptr) {
         throw InputError(file.where("landscape", "arrow_learners") + "unknown learner '" + name +
-                         "'; known learners: " + builtin_learners().known_names());
+                         "'; known learners: " + catalog.learners.known_names());
       }
     }
     require_unique(file, "landscape", "arrow_learners", l.arrow_learners);
@@ -411,6 +414,7 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                      "] in this suite");
   }
   spec.inputs.emplace_back("the suite file '" + path + "'", file.canonical());
+  spec.plugins = catalog.plugins;
   for (const LearningGroup& g : spec.groups) {
     spec.inputs.emplace_back("'" + g.experiment_path + "' (named by [learning." + g.name + "])",
                              g.experiment->canonical());
@@ -994,11 +998,16 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
 // Runs the figure script (an argument vector, no shell: any path works); returns what to
 // say in the report about the figures.
 std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs::path& out) {
-  // default: plots/plot_suite.py beside the suite file, else the one of this source tree
+  // default: plots/plot_suite.py beside the suite file, else an installed peglab's
+  // (<prefix>/share/peglab, the executable being <prefix>/bin/peglab), else the one of
+  // the source tree this peglab was built from
   fs::path script = args.plot_script;
   if (script.empty()) {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    const fs::path installed = exe.parent_path().parent_path() / PEGLAB_INSTALLED_PLOT_SCRIPT;
     script = fs::path(spec.path).parent_path() / "plots" / "plot_suite.py";
-    if (!fs::exists(script)) script = PEGLAB_PLOT_SCRIPT;
+    if (!fs::exists(script)) script = !ec && fs::exists(installed) ? installed : PEGLAB_PLOT_SCRIPT;
   }
   const std::vector<std::string> argv = {args.python, script.string(),
                                          "--csv",     (out / "csv").string(),
@@ -1045,6 +1054,25 @@ void check_same_inputs(const ResultStore& store, const SuiteSpec& spec, const st
           name, out));
     }
   }
+  // the same plugins, byte for byte: a rebuilt plugin may simulate something else
+  std::set<std::pair<std::string, std::string>> stored_plugins;
+  for (const auto& row : store.query("SELECT key, value FROM meta WHERE key LIKE 'plugin %'")) {
+    stored_plugins.emplace(row[0].substr(7), row[1]);
+  }
+  std::set<std::pair<std::string, std::string>> plugins;
+  for (const PluginRecord& p : spec.plugins) plugins.emplace(p.path, p.sha256);
+  if (plugins != stored_plugins) {
+    const auto describe = [](const auto& set) {
+      std::string text;
+      for (const auto& [path, sha] : set)
+        text += fmt::format("{}{} (sha256 {})", text.empty() ? "" : ", ", path, sha.substr(0, 12));
+      return text.empty() ? std::string("none") : text;
+    };
+    throw InputError(fmt::format(
+        "the results in '{}' were made with the plugins {}; this run has {}: resume with the "
+        "same plugins, or use another --out",
+        out, describe(stored_plugins), describe(plugins)));
+  }
   const std::string stored_text = store.meta("suite_file");
   if (!recorded && !stored_text.empty() && stored_text != spec.text) {
     throw InputError("'" + spec.path + "' differs from the suite file the results in '" + out +
@@ -1083,6 +1111,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   store.set_meta("suite_path", spec.path);
   for (const auto& [name, canonical] : spec.inputs) store.set_meta("input " + name, canonical);
   store.set_meta("peglab_version", PEGLAB_VERSION);
+  for (const PluginRecord& p : spec.plugins) store.set_meta("plugin " + p.path, p.sha256);
 
   const int jobs = args.jobs > 0
                        ? args.jobs
@@ -1233,6 +1262,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     inputs.refinement.control_period = spec.groups.front().base.task->episode().control_period;
   }
   inputs.seeds = spec.seeds;
+  for (const PluginRecord& p : spec.plugins) inputs.plugins.emplace_back(p.path, p.sha256);
   inputs.figures_note = figures_note;
   inputs.wall_seconds = seconds;
   inputs.jobs = jobs;

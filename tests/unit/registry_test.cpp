@@ -27,10 +27,22 @@ TEST_CASE("registry_finds_entries_and_names_the_known_ones_on_a_miss") {
   }
 }
 
-TEST_CASE("registry_refuses_a_name_twice") {
+TEST_CASE("registry_refuses_a_name_twice_naming_both_origins") {
   Registry<Item> r{"widget"};
   r.add({"alpha", "a"});
-  CHECK_THROWS_AS(r.add({"alpha", "again"}), RunError);
+  r.add({"beta", "b"}, "plugin /x/libw.so");
+  CHECK(r.origin("alpha") == "built-in");
+  CHECK(r.origin("beta") == "plugin /x/libw.so");
+  CHECK(r.origin("gamma").empty());
+  try {
+    r.add({"alpha", "again"}, "plugin /y/libz.so");
+    FAIL("expected InputError");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) ==
+          "widget 'alpha' is registered twice: by built-in and by plugin /y/libz.so");
+  }
+  CHECK(r.at("alpha").description == "a");  // the first stays
+  CHECK_THROWS_AS(r.add({"", "nameless"}), InputError);
 }
 
 TEST_CASE("builtin_catalog_knows_the_peg_task_and_every_backend_name") {

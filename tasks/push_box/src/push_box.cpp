@@ -20,7 +20,7 @@ bool PushBoxTask::success(const State& s) const { return pose_distance(s) < 0.1;
 TaskEntry push_box_task() {
   TaskEntry e;
   e.name = "push_box";
-  e.description = "push a unit box to x = goal_x (the example task plugin, README)";
+  e.description = "push a unit box to x = goal_x (the in-tree example task, README)";
   e.params = {real_param("goal_x", 2.0, -10.0, 10.0, "goal x [m]"),
               real_param("mass", 1.0, 0.01, 100.0, "box mass [kg]")};
   e.make = [](const ParamSet& p) -> std::unique_ptr<Task> {

@@ -1,6 +1,8 @@
 #pragma once
 // Two kinds of failure, mapped to the command line's exit status:
 // InputError (2) for bad usage or bad input, RunError (1) for a failure while running.
+// Their destructors are defined in libpeglab_core.so, so that their type information lives
+// there once and an exception thrown in a plugin is caught as the same type by the program.
 
 #include <stdexcept>
 #include <string>
@@ -12,12 +14,18 @@ namespace peglab {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  InputError(const InputError&) = default;
+  InputError& operator=(const InputError&) = default;
+  ~InputError() override;
 };
 
 /// A failure while running (an engine refused a model, a file could not be written).
 class RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  RunError(const RunError&) = default;
+  RunError& operator=(const RunError&) = default;
+  ~RunError() override;
 };
 
 }  // namespace peglab

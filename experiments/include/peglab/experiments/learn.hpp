@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "peglab/core/catalog.hpp"
+#include "peglab/plugin/catalog.hpp"
 
 namespace peglab {
 

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "peglab/core/catalog.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/learners/learner.hpp"
 #include "peglab/learners/samples.hpp"
+#include "peglab/plugin/catalog.hpp"
 #include "peglab/policies/dmp.hpp"
 #include "peglab/policies/linear_gaussian.hpp"
 
@@ -46,6 +46,7 @@ struct LearningProblem {
   /// policy learned on one engine can be evaluated on another with the file's settings
   std::vector<std::pair<std::string, ParamSet>> all_backend_settings;
   LearnerEntry learner;
+  const Registry<LearnerEntry>* learners = nullptr;  ///< the Catalog's, for with_learner()
   ParamSet learner_params;
   ParamSet policy_params;  ///< [policy] over the policy's defaults; [policy.<learner>] not applied
   std::vector<Dof> dofs;   ///< DMP: the DOFs whose forcing weights are learned
@@ -123,8 +124,5 @@ struct LearningResult {
 LearningResult run_learning(const LearningProblem& problem,
                             const std::function<void(const IterationRecord&)>& on_iteration,
                             const std::atomic<bool>* stop = nullptr);
-
-/// The registry of built-in learners.
-const Registry<LearnerEntry>& builtin_learners();
 
 }  // namespace peglab

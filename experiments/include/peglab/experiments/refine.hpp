@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "peglab/core/catalog.hpp"
 #include "peglab/core/rollout.hpp"
+#include "peglab/plugin/catalog.hpp"
 
 namespace peglab {
 

@@ -45,6 +45,7 @@ struct ReportInputs {
   bool landscape = false;
   std::string landscape_text;
   std::vector<std::uint64_t> seeds;
+  std::vector<std::pair<std::string, std::string>> plugins;  ///< (path, sha256) of each loaded
   ReportRefinement refinement;
   std::string figures_note;  ///< empty when the figures were made
   std::string figures_dir;   ///< where the PNGs are, to link those that exist

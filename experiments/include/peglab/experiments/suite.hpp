@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "peglab/core/catalog.hpp"
+#include "peglab/plugin/catalog.hpp"
 
 namespace peglab {
 

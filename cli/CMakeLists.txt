@@ -1,0 +1,8 @@
+# The `peglab` executable: the built-in catalog and the command line of peglab::experiments.
+# Installed beside the libraries (RPATH $ORIGIN/../lib), with the figure script in
+# share/peglab, where an installed peglab looks for it.
+add_executable(peglab main.cpp)
+target_link_libraries(peglab PRIVATE peglab::experiments)
+peglab_configure_target(peglab)
+set_target_properties(peglab PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS peglab EXPORT peglabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The installed package (issue 11): `cmake --install` into a scratch prefix gives headers,
+# shared libraries, the peglab executable, the figure script and a CMake package; two
+# outside projects build against it with find_package(peglab): the example plugin, loaded
+# by the installed peglab, and a program with its own catalog over the stock CLI.
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR OUT CXX_COMPILER
+set -u
+build="$1"
+src="$2"
+out="$3"
+cxx="$4"
+rm -rf "$out"
+mkdir -p "$out"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+prefix="$out/prefix"
+
+cmake --install "$build" --prefix "$prefix" >"$out/install.log" 2>&1 || { cat "$out/install.log"; fail "cmake --install"; }
+for f in bin/peglab lib/libpeglab_core.so lib/libpeglab_plugin.so lib/libpeglab_experiments.so \
+  include/peglab/core/world.hpp include/peglab/core/version.hpp include/peglab/plugin/plugin.hpp \
+  include/peglab/experiments/commands.hpp lib/cmake/peglab/peglabConfig.cmake \
+  lib/cmake/peglab/peglabConfigVersion.cmake lib/cmake/peglab/peglabTargets.cmake \
+  lib/cmake/peglab/PeglabPlugin.cmake share/peglab/plot_suite.py; do
+  [ -e "$prefix/$f" ] || fail "the prefix lacks $f"
+done
+# no engine header in the public interface
+if grep -rlE '#include [<"](box2d/|btBullet|mujoco/)' "$prefix/include" >"$out/engine_headers"; then
+  fail "engine headers included by installed headers: $(cat "$out/engine_headers")"
+fi
+# the installed peglab finds its libraries in the prefix, not in the build tree
+ldd "$prefix/bin/peglab" >"$out/ldd" 2>&1
+grep -q "not found" "$out/ldd" && fail "the installed peglab lacks libraries: $(grep 'not found' "$out/ldd")"
+grep "libpeglab_core" "$out/ldd" | grep -qF "$prefix/" || fail "the installed peglab loads libpeglab_core from outside the prefix: $(grep libpeglab_core "$out/ldd")"
+
+configure() {  # name source
+  cmake -S "$2" -B "$out/$1" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
+    -DCMAKE_BUILD_TYPE=Release >"$out/$1.log" 2>&1 && cmake --build "$out/$1" >>"$out/$1.log" 2>&1
+}
+if configure plugin "$src/examples/plugin"; then
+  "$prefix/bin/peglab" --plugin "$out/plugin/libpeglab_example_plugin.so" rollout --task corner_box \
+    --policy constant_push >"$out/rollout.txt" 2>&1 || fail "the installed peglab did not run the plugin's task: $(cat "$out/rollout.txt")"
+  grep -q "success: true" "$out/rollout.txt" || fail "the plugin's box did not reach the corner: $(cat "$out/rollout.txt")"
+else
+  fail "the example plugin did not build against the installed package: $(tail -20 "$out/plugin.log")"
+fi
+if configure custom_cli "$src/examples/custom_cli"; then
+  "$out/custom_cli/my_peglab" list >"$out/list.txt" 2>&1 || fail "my_peglab list failed"
+  grep "slide" "$out/list.txt" | grep -qF "[my_peglab]" || fail "my_peglab's own task or its origin missing: $(cat "$out/list.txt")"
+  "$out/custom_cli/my_peglab" rollout --task slide >"$out/slide.txt" 2>&1 || fail "my_peglab rollout failed: $(cat "$out/slide.txt")"
+  grep -q "success: true" "$out/slide.txt" || fail "PD did not slide the box to x = 1: $(cat "$out/slide.txt")"
+else
+  fail "examples/custom_cli did not build against the installed package: $(tail -20 "$out/custom_cli.log")"
+fi
+# a project asking for another minor version is refused by the version file
+mkdir -p "$out/too_new"
+printf 'cmake_minimum_required(VERSION 3.22)\nproject(x LANGUAGES CXX)\nfind_package(peglab 0.3 CONFIG REQUIRED)\n' >"$out/too_new/CMakeLists.txt"
+configure too_new_build "$out/too_new" && fail "find_package(peglab 0.3) accepted peglab $(grep -o 'VERSION [0-9.]*' "$src/CMakeLists.txt" | head -1)"
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "install tests passed"
