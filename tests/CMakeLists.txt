@@ -5,7 +5,8 @@ include(doctest)
 add_executable(peglab_unit_tests
   unit/main.cpp unit/params_test.cpp unit/registry_test.cpp unit/random_test.cpp
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
-  unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp)
+  unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp
+  unit/task_scene_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
   peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest)
 peglab_configure_target(peglab_unit_tests)

@@ -1,5 +1,7 @@
 #include "peglab/core/rollout.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
@@ -27,7 +29,63 @@ void check_start_overlaps(const std::vector<BodyDef>& defs) {
   }
 }
 
+// "(x, y, theta, vx, vy, omega)" for messages
+std::string describe_state(const State& s) {
+  std::string text = "(";
+  for (int i = 0; i < 6; ++i) text += (i > 0 ? ", " : "") + fmt::format("{:g}", s[i]);
+  return text + ")";
+}
+
 }  // namespace
+
+void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
+                      const EpisodeSpec& episode) {
+  if (controlled.index >= bodies.size()) {
+    throw InputError(fmt::format(
+        "the task's build() returned body #{} as the controlled one but added {} bodies",
+        controlled.index, bodies.size()));
+  }
+  const BodyDef& body = bodies[controlled.index];
+  if (body.type != BodyType::dynamic) {
+    throw InputError("the task's controlled body '" + body.name +
+                     "' is fixed: a wrench on it does nothing, so no policy can move it; "
+                     "make it BodyType::dynamic");
+  }
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (bodies[i].name == bodies[j].name) {
+        throw InputError(fmt::format(
+            "the task adds two bodies called '{}' (#{} and #{}): body names must be unique in "
+            "a world (messages and MuJoCo's model name bodies by them)",
+            bodies[i].name, j, i));
+      }
+    }
+  }
+  const State defined = make_state(body.pose, body.velocity);
+  if ((defined - episode.initial_state).cwiseAbs().maxCoeff() > 1e-12 ||
+      !episode.initial_state.allFinite()) {
+    throw InputError("the task's EpisodeSpec::initial_state " +
+                     describe_state(episode.initial_state) + " differs from its controlled body '" +
+                     body.name + "' as defined " + describe_state(defined) +
+                     ": rollouts start from the body, while policies (the DMP) read "
+                     "initial_state; set initial_state to the body's pose and velocity");
+  }
+  if (!state_in_bounds(episode.initial_state, episode)) {
+    throw InputError("the task's start " + describe_state(episode.initial_state) +
+                     " lies outside its divergence bounds (position_bound " +
+                     fmt::format("{:g}, angle_bound {:g}, speed_bound {:g}", episode.position_bound,
+                                 episode.angle_bound, episode.speed_bound) +
+                     "): every rollout would be flagged diverged at once");
+  }
+  if (!state_in_bounds(episode.goal, episode)) {
+    throw InputError("the task's goal " + describe_state(episode.goal) +
+                     " lies outside its divergence bounds (position_bound " +
+                     fmt::format("{:g}, angle_bound {:g}, speed_bound {:g}", episode.position_bound,
+                                 episode.angle_bound, episode.speed_bound) +
+                     "): a rollout that reached it would be flagged diverged");
+  }
+  check_start_overlaps(bodies);
+}
 
 bool state_in_bounds(const State& s, const EpisodeSpec& e) {
   if (!s.allFinite()) return false;
@@ -50,10 +108,15 @@ RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task, int
   }
   if (world_->body_count() != 0) throw RunError("RolloutRunner needs an empty world");
   world_->set_gravity(task_.episode().gravity);
-  SceneRecorder scene;  // the start state checked before any engine sees it
-  (void)task_.build(scene);
-  check_start_overlaps(scene.bodies);
+  SceneRecorder scene;  // the scene checked before any engine sees it
+  const BodyId recorded = task_.build(scene);
+  check_task_scene(scene.bodies, recorded, task_.episode());
   body_ = task_.build(*world_);
+  if (!(body_ == recorded)) {
+    throw InputError(
+        "the task's build() returned another controlled body on a second call: it "
+        "must build the same scene every time");
+  }
 }
 
 void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {

@@ -16,6 +16,7 @@
 
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
+#include "peglab/experiments/check_task.hpp"
 #include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/plugins.hpp"
@@ -378,6 +379,22 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
   refine->add_option("--out", refine_args.out,
                      "write one CSV row per engine and physics step (the ladder tables)");
 
+  CheckTaskArgs check_args;
+  CLI::App* check_task = app.add_subcommand(
+      "check-task",
+      "a task's conformance check: its scene, then a finite, reproducible rollout on every engine");
+  check_task->add_option("task", check_args.task, "task name (peglab list)")->required();
+  check_task
+      ->add_option("--backends", check_args.backends,
+                   "comma-separated backends (default: every built backend)")
+      ->delimiter(',');
+  check_task->add_option("--policy", check_args.policy, "policy of the rollouts")
+      ->capture_default_str();
+  check_task->add_option("--set", check_args.sets, kSetHelp)->allow_extra_args(false);
+  check_task->add_option("--seed", check_args.seed, "seed of the rollouts' random stream")
+      ->check(kSeedCheck)
+      ->capture_default_str();
+
   LearnArgs learn_args;
   CLI::App* learn = app.add_subcommand(
       "learn", "learn a policy as an experiment file says; one line and one CSV row per iteration");
@@ -441,6 +458,7 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
     if (compare->parsed()) return run_compare(catalog, compare_args);
     if (refine->parsed()) return run_refine(catalog, refine_args);
+    if (check_task->parsed()) return run_check_task(catalog, check_args);
     if (learn->parsed()) return run_learn(catalog, learn_args);
     if (suite->parsed()) return run_suite(catalog, suite_args);
   } catch (const InputError& e) {

@@ -49,6 +49,12 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   expect_text "$out/stdout" "success: false" "$backend: a heavy box is still on its way at the horizon"
 done
 
+# check-task on every built-in task (the example plugin's in plugin_test.sh)
+for task in $("$peglab" list | awk '/^tasks:/{on=1;next} /^[a-z]/{on=0} on {print $1}'); do
+  expect_status 0 "check-task $task" "$peglab" check-task "$task"
+  expect_text "$out/stdout" "check-task: ok" "$task passes check-task"
+done
+
 expect_status 0 "forced rollout" "$peglab" rollout --policy dmp --set policy.theta_y=1.5
 expect_text "$out/stdout" "success: true" "the documented forcing inserts"
 grep -q "resolved: false" "$out/stdout" && fail "the default step flagged the forcing unresolved"

@@ -54,6 +54,27 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   expect_text "$out/stdout" "success: false" "$backend: 2 N does not overcome 2.9 N of friction"
 done
 
+# check-task: the example task passes on every engine; planted mistakes fail (exit 1)
+expect_status 0 "check-task corner_box" "$peglab" --plugin "$example" check-task corner_box --policy constant_push
+expect_text "$out/stdout" "check-task: ok" "the example task passes check-task"
+extra="$bad/libpeglab_test_extra_plugin.so"
+expect_status 0 "check-task of a sound flawed_box" "$peglab" --plugin "$extra" check-task flawed_box
+for case in "1|the task's controlled body 'box' is fixed" \
+  "2|the task's EpisodeSpec::initial_state (0.5, 0, 0, 0, 0, 0) differs from its controlled body 'box' as defined (0, 0, 0, 0, 0, 0)" \
+  "3|the task adds two bodies called 'box' (#0 and #1)" \
+  "4|the task's goal (1, 0, 0, 0, 0, 0) lies outside its divergence bounds (position_bound 0.5"; do
+  mistake="${case%%|*}"
+  message="${case#*|}"
+  expect_status 1 "check-task, mistake $mistake" "$peglab" --plugin "$extra" check-task flawed_box --set mistake="$mistake"
+  expect_text "$out/stdout" "FAIL  scene: $message" "check-task names mistake $mistake"
+  expect_status 2 "rollout, mistake $mistake" "$peglab" --plugin "$extra" rollout --task flawed_box --set mistake="$mistake"
+  expect_text "$out/stderr" "$message" "a rollout refuses mistake $mistake"
+done
+expect_status 1 "check-task with a policy that is not reproducible" "$peglab" --plugin "$extra" check-task flawed_box --policy restless
+expect_text "$out/stdout" "FAIL  box2d: rerun on the same world (after reset) bit-identical: the rerun differs" "a rerun that differs is caught"
+expect_status 2 "check-task of an unknown task" "$peglab" check-task no_such_task
+expect_text "$out/stderr" "unknown task 'no_such_task'" "an unknown task"
+
 # PEGLAB_PLUGIN_PATH: a file, a folder of *.so, empty elements; one plugin named twice loads once
 expect_status 0 "PEGLAB_PLUGIN_PATH file" env PEGLAB_PLUGIN_PATH="::$example:" "$peglab" list
 expect_text "$out/stdout" "named by PEGLAB_PLUGIN_PATH" "the variable's plugin is listed"

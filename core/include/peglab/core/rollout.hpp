@@ -37,6 +37,16 @@ bool state_in_bounds(const State& s, const EpisodeSpec& episode);
 /// and rounding in a task's layout); more is refused when the scene is built.
 inline constexpr double kStartOverlapTolerance = 1e-6;
 
+/// The facts of a task's scene that every run relies on, checked when a RolloutRunner is
+/// made (before any engine sees the scene), with an InputError naming the task's mistake:
+/// `controlled` is one of `bodies` and dynamic (a fixed one would never move); body names
+/// are unique; `episode.initial_state` is the controlled body's defined pose and velocity
+/// (the rollout starts from the body, while policies such as the DMP read initial_state);
+/// start and goal lie inside the divergence bounds (else every rollout is flagged at
+/// once); no dynamic body overlaps another by more than kStartOverlapTolerance.
+void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
+                      const EpisodeSpec& episode);
+
 /// A world with a task's scene built into it, ready to run episodes.
 class RolloutRunner {
  public:

@@ -1,0 +1,143 @@
+#include "peglab/experiments/check_task.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/core/rollout.hpp"
+#include "peglab/core/scene_recorder.hpp"
+#include "peglab/experiments/settings.hpp"
+
+namespace peglab {
+namespace {
+
+// Bit for bit: states, actions and contacts of every step
+bool identical(const Trajectory& a, const Trajectory& b) {
+  if (a.steps != b.steps || a.diverged != b.diverged) return false;
+  for (int t = 0; t <= a.steps; ++t) {
+    const auto ti = static_cast<std::size_t>(t);
+    if (a.states[ti] != b.states[ti]) return false;
+    if (t == a.steps) break;
+    if (a.actions[ti] != b.actions[ti] || a.contacts[ti].count != b.contacts[ti].count ||
+        a.contacts[ti].max_penetration != b.contacts[ti].max_penetration) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// What is wrong with one rollout, "" if nothing
+std::string rollout_problem(const Trajectory& tr, const EpisodeSpec& ep) {
+  if (tr.diverged) {
+    return fmt::format("the rollout diverged after control step {} (state {} outside the bounds)",
+                       tr.diverged_at, tr.steps);
+  }
+  if (tr.steps != ep.horizon) {
+    return fmt::format("the rollout stopped after {} of {} control steps", tr.steps, ep.horizon);
+  }
+  for (int t = 0; t <= tr.steps; ++t) {
+    if (!tr.states[static_cast<std::size_t>(t)].allFinite()) {
+      return fmt::format("a non-finite state at control step {}", t);
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
+  const TaskEntry& task_entry = catalog.tasks.at(args.task);
+  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
+  std::vector<const BackendEntry*> backends;
+  if (args.backends.empty()) {
+    for (const BackendEntry& b : catalog.backends.entries()) {
+      if (b.built) backends.push_back(&b);
+    }
+  } else {
+    for (const std::string& name : args.backends) backends.push_back(&catalog.backends.at(name));
+  }
+  if (backends.empty()) throw InputError("--backends: no built backend to check on");
+  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
+  for (const BackendEntry* b : backends) {
+    if (!b->built) b->create();  // throws the "not built" message
+    params.backends.emplace_back(b->name, b->default_settings());
+  }
+  apply_settings(params, args.sets);
+
+  fmt::print("check-task {} (origin: {}) with policy {}, seed {}\n", task_entry.name,
+             catalog.tasks.origin(task_entry.name), policy_entry.name, args.seed);
+  int failures = 0;
+  auto report = [&](const std::string& what, const std::string& problem) {
+    if (problem.empty()) {
+      fmt::print("  ok    {}\n", what);
+    } else {
+      fmt::print("  FAIL  {}: {}\n", what, problem);
+      ++failures;
+    }
+  };
+
+  std::unique_ptr<Task> task;
+  try {
+    task = task_entry.make(params.task);
+    if (!task) throw RunError("make() returned no task");
+  } catch (const std::exception& e) {
+    report("make the task from its parameters", e.what());
+    return 1;
+  }
+  const EpisodeSpec& ep = task->episode();
+  SceneRecorder scene;
+  try {
+    const BodyId controlled = task->build(scene);
+    check_task_scene(scene.bodies, controlled, ep);
+    report(
+        fmt::format("scene: {} body(ies), controlled '{}', {} control steps of {} s x {} substeps",
+                    scene.bodies.size(), scene.bodies[controlled.index].name, ep.horizon,
+                    ep.control_period, ep.substeps),
+        "");
+  } catch (const std::exception& e) {
+    report("scene", e.what());
+    return 1;
+  }
+
+  for (const BackendEntry* b : backends) {
+    const ParamSet& settings = params.backend(b->name);
+    try {
+      auto run_once = [&](RolloutRunner& runner, Trajectory& tr) {
+        const std::unique_ptr<Policy> policy = policy_entry.make(params.policy);
+        RandomStream rng(StreamKey{args.seed, 0, 0, 0});
+        runner.run(*policy, rng, tr);
+      };
+      RolloutRunner runner(b->create(settings), *task);
+      Trajectory first, again, fresh;
+      run_once(runner, first);
+      std::string problem = rollout_problem(first, ep);
+      const State& end = first.final_state();
+      int max_contacts = 0;
+      for (int t = 0; t < first.steps; ++t) {
+        max_contacts = std::max(max_contacts, first.contacts[static_cast<std::size_t>(t)].count);
+      }
+      report(fmt::format("{}: a rollout to the horizon, finite (moved {:.3g} m, at most {} "
+                         "contacts, success {})",
+                         b->name,
+                         std::hypot(end[0] - ep.initial_state[0], end[1] - ep.initial_state[1]),
+                         max_contacts, problem.empty() && task->success(end)),
+             problem);
+      run_once(runner, again);
+      report(
+          b->name + ": rerun on the same world (after reset) bit-identical",
+          identical(first, again) ? "" : "the rerun differs: reset() does not restore the start");
+      RolloutRunner other(b->create(settings), *task);
+      run_once(other, fresh);
+      report(b->name + ": rerun on a fresh world bit-identical",
+             identical(first, fresh) ? "" : "a fresh world gives another trajectory");
+    } catch (const std::exception& e) {
+      report(b->name, e.what());
+    }
+  }
+  fmt::print("{}\n", failures == 0 ? "check-task: ok"
+                                   : fmt::format("check-task: {} check(s) failed", failures));
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace peglab
