@@ -9,12 +9,15 @@ function(peglab_configure_target target)
     endif()
     if(PEGLAB_TSAN)
       # ThreadSanitizer (README "Sanitizers": the runs and suppressions it needs)
-      target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+      # PUBLIC: whatever links a peglab target (a plugin, installed or not) is built the same way
+      target_compile_options(${target} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
       target_link_options(${target} PUBLIC -fsanitize=thread)
     endif()
     if(PEGLAB_SANITIZE)
       # AddressSanitizer + UndefinedBehaviorSanitizer; any UB report fails the test
-      target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+      # PUBLIC: a plugin must be compiled with ASan too (Eigen allocates differently under
+      # it; the plugin loader refuses a mismatch), so the flags come with every target
+      target_compile_options(${target} PUBLIC -fsanitize=address,undefined
                              -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
       target_link_options(${target} PUBLIC -fsanitize=address,undefined)
       # GCC 12 reports false maybe-uninitialized warnings in instrumented code (std::optional

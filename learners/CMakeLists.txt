@@ -1,5 +1,5 @@
 # peglab::learners - policy-search learners behind one ask/tell interface (FD, REINFORCE,
-# PI^2, and PI^BB and CEM as one Gaussian search), which see only numbers (RolloutSample), and the adapters (samples, costs) that
+# PI^2, PI^BB and CEM as one Gaussian search, CMA-ES), which see only numbers (RolloutSample), and the adapters (samples, costs) that
 # turn a policy's trajectory into those numbers.
 add_library(peglab_learners SHARED
   src/common.cpp
@@ -7,6 +7,7 @@ add_library(peglab_learners SHARED
   src/reinforce.cpp
   src/pi2.cpp
   src/gaussian_search.cpp
+  src/cmaes.cpp
   src/costs.cpp
   src/samples.cpp
   src/builtin.cpp)

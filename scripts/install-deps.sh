@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libbox2d-dev libbullet-dev libmujoco-dev libqhull-dev
   libeigen3-dev libfmt-dev libcli11-dev libtomlplusplus-dev libtbb-dev libsqlite3-dev doctest-dev
-  libbenchmark-dev python3-matplotlib sqlite3
+  libbenchmark-dev python3-matplotlib python3-cmaes sqlite3
   libssl-dev
   clang-format
 )

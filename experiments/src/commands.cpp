@@ -400,8 +400,9 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
       "learn", "learn a policy as an experiment file says; one line and one CSV row per iteration");
   learn->add_option("experiment", learn_args.experiment, "experiment file (TOML)")->required();
   learn->add_option("--backend", learn_args.backend, "overrides [experiment] backend");
-  learn->add_option("--learner", learn_args.learner,
-                    "overrides [experiment] learner: fd, reinforce, pi2, pibb, cem");
+  learn->add_option(
+      "--learner", learn_args.learner,
+      "overrides [experiment] learner: fd, reinforce, pi2, pibb, cem, cmaes (or a plugin's)");
   learn->add_option("--seed", learn_args.seed, "overrides [experiment] seed")->check(kSeedCheck);
   learn->add_option("--set", learn_args.sets,
                     "table.key=value, as if the file said it (repeatable): e.g. "

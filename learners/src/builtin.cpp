@@ -1,5 +1,6 @@
 #include "peglab/learners/builtin.hpp"
 
+#include "peglab/learners/cmaes.hpp"
 #include "peglab/learners/finite_differences.hpp"
 #include "peglab/learners/gaussian_search.hpp"
 #include "peglab/learners/pi2.hpp"
@@ -129,6 +130,26 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     };
     registry.add(std::move(e));
   }
+
+  LearnerEntry cmaes;
+  cmaes.name = "cmaes";
+  cmaes.description =
+      "CMA-ES (Hansen's tutorial 2016): rank-one and rank-mu covariance updates, cumulative "
+      "step-size adaptation";
+  cmaes.needs = SampleNeeds::cost;
+  cmaes.params = {
+      integer_param("population", 0, 0, kMaxBatch,
+                    "lambda samples per update; 0: the default 4 + floor(3 ln n)"),
+      real_param("sigma", 0.3, 1e-12, 1e6,
+                 "sigma_0, the initial step size (C_0 = I); 0.3 by measurement (cmaes.hpp)"),
+  };
+  cmaes.make = [](const ParamSet& p, const LearnerSetup& setup) -> std::unique_ptr<Learner> {
+    CmaesConfig c;
+    c.population = static_cast<int>(p.integer("population"));
+    c.sigma = p.real("sigma");
+    return std::make_unique<Cmaes>(setup.initial, c, setup.key);
+  };
+  registry.add(std::move(cmaes));
 }
 
 }  // namespace peglab

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "peglab/core/errors.hpp"
 
@@ -43,6 +45,26 @@ bool summarise_kept(UpdateInfo& info, std::size_t kept, std::size_t batch, doubl
   }
   info.mean_cost = cost_sum / static_cast<double>(kept);
   return true;
+}
+
+std::vector<Eigen::VectorXd> standard_normal_batch(const StreamKey& key, int iteration, int count,
+                                                   Eigen::Index n) {
+  StreamKey k = key;
+  k.iteration += static_cast<std::uint64_t>(iteration);
+  RandomStream rng(k);
+  std::vector<Eigen::VectorXd> z(static_cast<std::size_t>(count), Eigen::VectorXd(n));
+  for (Eigen::VectorXd& v : z) {
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = rng.normal();
+  }
+  return z;
+}
+
+std::vector<Eigen::Index> rank_by_cost(const Eigen::VectorXd& costs) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(costs.size()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return costs[a] < costs[b]; });
+  return order;
 }
 
 void add_message(UpdateInfo& info, const std::string& sentence) {

@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "peglab/learners/learner.hpp"
 
@@ -35,5 +36,15 @@ void add_message(UpdateInfo& info, const std::string& sentence);
 /// notes the excluded ones, and sets info.mean_cost from the kept samples' cost sum.
 /// False when no sample was kept (info then says there is no update).
 bool summarise_kept(UpdateInfo& info, std::size_t kept, std::size_t batch, double cost_sum);
+
+/// The Gaussian searches' exploration (GaussianSearch, Cmaes): count standard normal
+/// vectors of size n from the learner's stream for this iteration,
+/// RandomStream({key.seed, key.run, key.iteration + iteration, key.rollout}), drawn vector by
+/// vector, component by component.
+std::vector<Eigen::VectorXd> standard_normal_batch(const StreamKey& key, int iteration, int count,
+                                                   Eigen::Index n);
+
+/// Indices 0..size-1 ordered by increasing cost; ties keep index order (deterministic).
+std::vector<Eigen::Index> rank_by_cost(const Eigen::VectorXd& costs);
 
 }  // namespace peglab::detail

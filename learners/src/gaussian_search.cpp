@@ -45,15 +45,10 @@ std::vector<Eigen::VectorXd> GaussianSearch::ask() {
   if (sampled_for_ == iteration_) return samples_;  // the same batch until tell()
   const Eigen::LLT<Eigen::MatrixXd> llt(sigma_);
   const Eigen::MatrixXd l = llt.matrixL();
-  StreamKey k = key_;
-  k.iteration += static_cast<std::uint64_t>(iteration_);
-  RandomStream rng(k);
-  samples_.assign(static_cast<std::size_t>(config_.batch_size), mean_);
-  Eigen::VectorXd z(mean_.size());
-  for (Eigen::VectorXd& s : samples_) {
-    for (Eigen::Index i = 0; i < z.size(); ++i) z[i] = rng.normal();
-    s += l * z;
-  }
+  const std::vector<Eigen::VectorXd> z =
+      detail::standard_normal_batch(key_, iteration_, config_.batch_size, mean_.size());
+  samples_.assign(z.size(), mean_);
+  for (std::size_t k = 0; k < z.size(); ++k) samples_[k] += l * z[k];
   sampled_for_ = iteration_;
   return samples_;
 }
@@ -70,10 +65,7 @@ Eigen::VectorXd GaussianSearch::weights(const Eigen::VectorXd& costs,
     return w / w.sum();
   }
   // CEM: the e lowest costs share the weight (ties broken by index, so it is deterministic)
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(k));
-  std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](Eigen::Index a, Eigen::Index b) { return costs[a] < costs[b]; });
+  const std::vector<Eigen::Index> order = detail::rank_by_cost(costs);
   const Eigen::Index e = std::min<Eigen::Index>(config.elites, k);
   for (Eigen::Index i = 0; i < e; ++i) w[order[static_cast<std::size_t>(i)]] = 1.0 / e;
   return w;

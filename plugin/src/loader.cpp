@@ -113,6 +113,14 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
         "std::string types differ; rebuild the plugin with the same setting",
         where, canonical, info->cxx11_string_abi, PEGLAB_PLUGIN_CXX11_ABI_));
   }
+  if (info->address_sanitizer != PEGLAB_PLUGIN_ASAN_) {
+    throw InputError(fmt::format(
+        "{}plugin '{}' was compiled {} AddressSanitizer, this peglab {} it: Eigen allocates "
+        "differently under ASan, so their matrices cannot pass between them; build both the same "
+        "way (the sanitizer flags come with peglab::plugin)",
+        where, canonical, info->address_sanitizer != 0 ? "with" : "without",
+        PEGLAB_PLUGIN_ASAN_ != 0 ? "with" : "without"));
+  }
   auto entry = reinterpret_cast<EntryFunction>(dlsym(handle, kEntrySymbol));
   if (entry == nullptr) {
     throw InputError(where + "plugin '" + canonical + "' declares plugin ABI " +

@@ -144,7 +144,7 @@ printf '[task]\nslot_width = 99.0\n' >"$out/range.toml"
 expect_status 2 "learn out of range" "$peglab" learn "$out/range.toml"
 expect_text "$out/stderr" "range.toml:2: " "learn names the line of a bad value"
 expect_status 2 "learn unknown learner" "$peglab" learn "$here/experiments/seed_dmp.toml" --learner nosuch
-expect_text "$out/stderr" "known learners: cem, fd, pi2, pibb, reinforce" "unknown learner lists the known ones"
+expect_text "$out/stderr" "known learners: cem, cmaes, fd, pi2, pibb, reinforce" "unknown learner lists the known ones"
 
 expect_status 2 "learn pi2 on the linear policy" "$peglab" learn "$here/experiments/seed_linear.toml" --learner pi2
 policy_line=$(grep -n '^policy = ' "$here/experiments/seed_linear.toml" | cut -d: -f1)

@@ -90,6 +90,8 @@ expect_text "$out/stderr" "task 'corner_box' is registered twice: by plugin $exa
 # refused plugins: exit 2, the plugin named, before any work
 expect_status 2 "plugin for another ABI" "$peglab" --plugin "$bad/libpeglab_test_wrong_abi_plugin.so" list
 expect_text "$out/stderr" "was built for plugin ABI 999 (peglab 9.9.9); this peglab" "the ABI refusal names both ABIs"
+expect_status 2 "plugin built the other way with ASan" "$peglab" --plugin "$bad/libpeglab_test_other_sanitizer_plugin.so" list
+expect_text "$out/stderr" "AddressSanitizer, this peglab" "the sanitizer mismatch is refused"
 expect_status 2 "plugin with a built-in name" "$peglab" --plugin "$bad/libpeglab_test_duplicate_plugin.so" list
 expect_text "$out/stderr" "task 'peg_insertion' is registered twice: by built-in and by plugin $(realpath "$bad")/libpeglab_test_duplicate_plugin.so" "the duplicate names both origins"
 expect_status 2 "plugin that throws" "$peglab" --plugin "$bad/libpeglab_test_throwing_plugin.so" list

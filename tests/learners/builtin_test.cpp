@@ -11,7 +11,7 @@ namespace peglab {
 TEST_CASE("builtin_learners_are_registered_and_made_from_their_params") {
   Registry<LearnerEntry> registry{"learner"};
   register_builtin_learners(registry);
-  CHECK(registry.known_names() == "cem, fd, pi2, pibb, reinforce");
+  CHECK(registry.known_names() == "cem, cmaes, fd, pi2, pibb, reinforce");
   // what each needs of its rollouts (the caller sets the policy's exploration from it)
   CHECK(registry.at("fd").needs == SampleNeeds::cost);
   CHECK(registry.at("reinforce").needs == SampleNeeds::score);

@@ -4,6 +4,7 @@
 
 extern "C" __attribute__((visibility("default"))) const peglab_plugin_abi_info*
 peglab_plugin_abi() {
-  static const peglab_plugin_abi_info info{999, "9.9.9", PEGLAB_PLUGIN_CXX11_ABI_};
+  static const peglab_plugin_abi_info info{999, "9.9.9", PEGLAB_PLUGIN_CXX11_ABI_,
+                                           PEGLAB_PLUGIN_ASAN_};
   return &info;
 }

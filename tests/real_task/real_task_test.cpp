@@ -92,7 +92,10 @@ TEST_CASE("real_task_gaussian_search_lowers_the_cost_of_the_seed_dmp_problem") {
   // 0.3) from theta = 0. Measured, seed 1, 10 iterations: PI^BB 141681 -> 106183, CEM
   // learns at iteration 7 (70 rollouts, cost 52244, theta (0.18, -0.14), in the valley).
   // PI^BB goes down the cliff towards theta_y < 0 and stays on the jammed plateau.
-  for (const std::string learner : {"pibb", "cem"}) {
+  // CMA-ES (lambda = 6, sigma_0 = 0.3), 10 iterations, 60 rollouts: down the same cliff,
+  // 141681 -> 112225; over 200 iterations seeds 1-10 end on the plateau (cost
+  // 1.0339e5) but for seed 5, which learns at iteration 3.
+  for (const std::string learner : {"pibb", "cem", "cmaes"}) {
     CAPTURE(learner);
     LearningProblem problem = problem_from("seed_dmp.toml", learner, 1);
     problem.max_iterations = 10;

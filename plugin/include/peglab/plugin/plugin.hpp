@@ -28,12 +28,21 @@ struct peglab_plugin_abi_info {
   int abi_version;             ///< PEGLAB_PLUGIN_ABI_VERSION the plugin was compiled with
   const char* peglab_version;  ///< PEGLAB_VERSION_STRING of the headers it was compiled with
   int cxx11_string_abi;        ///< _GLIBCXX_USE_CXX11_ABI: the std::string layout (-1 unknown)
+  /// 1 if compiled with AddressSanitizer: Eigen then allocates its own aligned blocks
+  /// instead of using malloc's, so memory allocated on one side cannot be freed on the other
+  int address_sanitizer;
 };
 
 #if defined(_GLIBCXX_USE_CXX11_ABI)
 #define PEGLAB_PLUGIN_CXX11_ABI_ _GLIBCXX_USE_CXX11_ABI
 #else
 #define PEGLAB_PLUGIN_CXX11_ABI_ (-1)
+#endif
+
+#if defined(__SANITIZE_ADDRESS__)
+#define PEGLAB_PLUGIN_ASAN_ 1
+#else
+#define PEGLAB_PLUGIN_ASAN_ 0
 #endif
 
 #define PEGLAB_PLUGIN_EXPORT_ extern "C" __attribute__((visibility("default")))
@@ -47,7 +56,7 @@ struct peglab_plugin_abi_info {
 #define PEGLAB_PLUGIN(catalog)                                                                 \
   PEGLAB_PLUGIN_EXPORT_ const peglab_plugin_abi_info* peglab_plugin_abi() {                    \
     static const peglab_plugin_abi_info info{PEGLAB_PLUGIN_ABI_VERSION, PEGLAB_VERSION_STRING, \
-                                             PEGLAB_PLUGIN_CXX11_ABI_};                        \
+                                             PEGLAB_PLUGIN_CXX11_ABI_, PEGLAB_PLUGIN_ASAN_};   \
     return &info;                                                                              \
   }                                                                                            \
   static void peglab_plugin_register_block_(::peglab::Catalog& catalog);                       \
