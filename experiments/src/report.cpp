@@ -17,6 +17,9 @@
 namespace peglab {
 namespace {
 
+// The seed report's task: its claims are checked on the groups that run it
+constexpr const char* kSeedTask = "peg_insertion";
+
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -513,9 +516,10 @@ std::string discretisation_section(const ResultStore& store, const ReportInputs&
 
     // warning signs
     line(
-        "Warning signs per engine over the value grid: how far the peg moves in one physics "
-        "step at its fastest contact (impact speed × dt), against the task's clearance, and the "
-        "deepest penetration seen:");
+        fmt::format("Warning signs per engine over the value grid: how far the controlled body "
+                    "('{}') moves in one physics step at its fastest contact (impact speed × "
+                    "dt), against the task's clearance, and the deepest penetration seen:",
+                    in.landscape_body));
     line();
     line("| engine | step | largest impact speed × dt | of the clearance | deepest penetration |");
     line("|---|---|---|---|---|");
@@ -751,9 +755,11 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
                      g.policy, g.substeps));
     line();
     line(
-        "Success: seeds whose noise-free rollout inserted the peg within the budget. Rollouts: "
-        "batch rollouts to success over the learned seeds, median [quartiles]. Final cost: "
-        "noise-free cost at the end of each run, median over all seeds.");
+        fmt::format("Success: seeds whose noise-free rollout passed the success test of task "
+                    "`{}` within the budget. Rollouts: batch rollouts to success over the "
+                    "learned seeds, median [quartiles]. Final cost: noise-free cost at the end "
+                    "of each run, median over all seeds.",
+                    g.task));
     line();
     line("| engine | learner | success | rollouts to success | final cost |");
     line("|---|---|---|---|---|");
@@ -843,11 +849,17 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
 
   if (in.refinement.enabled) r += discretisation_section(store, in);
 
-  // the seed report's claims
+  // the seed report's claims: about its task, so checked on the groups that run it
   line("## The seed report's claims, checked");
   line();
   std::vector<Claim> claims;
+  std::string other_tasks;
   for (const ReportGroup& g : in.groups) {
+    if (g.task != kSeedTask) {
+      other_tasks +=
+          fmt::format("{}`{}` (task `{}`)", other_tasks.empty() ? "" : ", ", g.name, g.task);
+      continue;
+    }
     for (const std::string& b : in.backends) {
       const auto sums = summaries(store, g.name, b);
       auto has = [&](const char* l) { return sums.count(l) > 0; };
@@ -895,6 +907,11 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
                          median_iqr(fd.rollouts))});
       }
     }
+  }
+  if (!other_tasks.empty()) {
+    line(fmt::format("Not checked for groups {}: the seed's claims are about its task, `{}`.",
+                     other_tasks, kSeedTask));
+    line();
   }
   for (const Claim& c : claims) {
     line(fmt::format("- **{}, group {} ({} substeps), {}** — {}. {}", c.engine, c.group,

@@ -430,6 +430,13 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   return spec;
 }
 
+// The controlled body's name (BodyDef::name), for the report's wording
+std::string controlled_body_name(const Task& task) {
+  SceneRecorder recorder;
+  const BodyId id = task.build(recorder);
+  return recorder.bodies[id.index].name;
+}
+
 // Half the longest side of the controlled body: its reach when it turns.
 double controlled_half_length(const Task& task) {
   SceneRecorder recorder;
@@ -1222,9 +1229,12 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   inputs.backends = spec.backends;
   for (const LearningGroup& g : spec.groups) {
     inputs.groups.push_back({g.name, g.base.policy_name, g.experiment_path, g.learners, g.sets,
-                             g.base.task->episode().substeps});
+                             g.base.task->episode().substeps, g.base.task_name,
+                             controlled_body_name(*g.base.task)});
   }
   inputs.landscape = spec.landscape.enabled;
+  if (spec.landscape.enabled)
+    inputs.landscape_body = controlled_body_name(*spec.landscape.base.task);
   inputs.landscape_text =
       spec.landscape.enabled
           ? fmt::format(

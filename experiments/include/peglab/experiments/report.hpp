@@ -17,6 +17,8 @@ struct ReportGroup {
   std::vector<std::string> learners;
   std::vector<std::string> sets;  ///< changes of the experiment file for this group
   int substeps = 0;               ///< its physics substeps per control step
+  std::string task;               ///< its task's name
+  std::string body;               ///< its task's controlled body's name, for the wording
 };
 
 /// The suite's refinement study, as the report needs it (empty when there is none).
@@ -44,6 +46,7 @@ struct ReportInputs {
   std::vector<ReportGroup> groups;
   bool landscape = false;
   std::string landscape_text;
+  std::string landscape_body;  ///< the landscape task's controlled body, for the wording
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< (path, sha256) of each loaded
   ReportRefinement refinement;
