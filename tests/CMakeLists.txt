@@ -60,6 +60,10 @@ add_test(NAME cli_plugins
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_test.sh $<TARGET_FILE:peglab>
           $<TARGET_FILE:peglab_example_plugin> $<TARGET_FILE_DIR:peglab_test_duplicate_plugin>
           ${CMAKE_CURRENT_BINARY_DIR}/plugin_out ${PROJECT_SOURCE_DIR})
+# Shard and merge (issue 13): whole suite == 3 shards merged, byte for byte; refusals.
+add_test(NAME cli_shard_merge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.sh $<TARGET_FILE:peglab>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shard_out)
 # The installed package: cmake --install into a scratch prefix, the example plugin built
 # against it with find_package(peglab), loaded by the installed peglab.
 add_test(NAME installed_package

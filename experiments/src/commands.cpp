@@ -78,6 +78,21 @@ const CLI::Validator kSeedCheck(
     },
     "UINT64");
 
+// --shard K/N with 1 <= K <= N <= 100000
+const CLI::Validator kShardCheck(
+    [](std::string& text) -> std::string {
+      const auto slash = text.find('/');
+      int k = 0, n = 0;
+      const char* end = text.data() + text.size();
+      const bool ok =
+          slash != std::string::npos &&
+          std::from_chars(text.data(), text.data() + slash, k).ptr == text.data() + slash &&
+          std::from_chars(text.data() + slash + 1, end, n).ptr == end && k >= 1 && n >= 1 &&
+          k <= n && n <= 100000 && slash > 0 && slash + 1 < text.size();
+      return ok ? "" : "a shard is K/N with 1 <= K <= N <= 100000, got '" + text + "'";
+    },
+    "K/N");
+
 void close_written(std::FILE* f, const std::string& path) {
   if (std::fclose(f) != 0) throw RunError("cannot write '" + path + "'");
 }
@@ -432,6 +447,27 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
                     "experiments/plots/plot_suite.py of the source tree)");
   suite->add_option("--python", suite_args.python, "Python with matplotlib for the figures")
       ->capture_default_str();
+  std::string shard_text;
+  suite
+      ->add_option("--shard", shard_text,
+                   "K/N: run only the K-th of N shares of the independent runs into --out; "
+                   "`peglab merge` combines the shards and finishes the suite")
+      ->check(kShardCheck);
+
+  MergeArgs merge_args;
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "combine suite shards (suite --shard K/N) into one store, then finish the suite "
+      "there: the dependent runs, CSV exports, figures, report");
+  merge->add_option("out", merge_args.out, "results folder of the whole suite")->required();
+  merge->add_option("shards", merge_args.shards, "the shards' --out folders")->required();
+  merge->add_option("--suite", merge_args.suite_file,
+                    "the suite file (default: the path the shards recorded)");
+  merge->add_option("--jobs", merge_args.jobs, "runs in parallel (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  merge->add_option("--plots", merge_args.plot_script, "figure script (as for suite)");
+  merge->add_option("--python", merge_args.python, "Python with matplotlib for the figures")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -452,6 +488,11 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     }
     if (learn->parsed()) load_experiment_plugins(catalog, learn_args.experiment, learn_args.sets);
     if (suite->parsed()) load_suite_plugins(catalog, suite_args.file);
+    if (!shard_text.empty()) {
+      const auto slash = shard_text.find('/');
+      suite_args.shard_index = std::stoi(shard_text.substr(0, slash));
+      suite_args.shard_count = std::stoi(shard_text.substr(slash + 1));
+    }
     if (list->parsed()) {
       print_list(catalog, with_params);
       return 0;
@@ -462,6 +503,7 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     if (check_task->parsed()) return run_check_task(catalog, check_args);
     if (learn->parsed()) return run_learn(catalog, learn_args);
     if (suite->parsed()) return run_suite(catalog, suite_args);
+    if (merge->parsed()) return run_merge(catalog, merge_args);
   } catch (const InputError& e) {
     fmt::print(stderr, "peglab: error: {}\n", e.what());
     return 2;

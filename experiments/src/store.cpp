@@ -8,6 +8,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -229,6 +230,74 @@ void ResultStore::commit_run(const std::string& key, const std::string& kind,
     sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+}
+
+std::vector<std::pair<std::string, std::string>> ResultStore::all_meta() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& row : query("SELECT key, value FROM meta ORDER BY key")) {
+    out.emplace_back(row[0], row[1]);
+  }
+  return out;
+}
+
+void ResultStore::merge_from(const std::string& path) {
+  // the result tables with their primary-key columns, from the schema itself
+  std::vector<std::pair<std::string, std::vector<std::string>>> tables;
+  for (const auto& row : query("SELECT name FROM sqlite_master WHERE type = 'table' AND name != "
+                               "'meta' ORDER BY name")) {
+    std::vector<std::pair<int, std::string>> pk;
+    for (const auto& column : query("PRAGMA table_info(" + row[0] + ")")) {
+      if (std::stoi(column[5]) > 0) pk.emplace_back(std::stoi(column[5]), column[1]);
+    }
+    std::sort(pk.begin(), pk.end());
+    std::vector<std::string> names;
+    for (const auto& [order, name] : pk) names.push_back(name);
+    tables.emplace_back(row[0], names);
+  }
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(impl_->db, "ATTACH DATABASE ? AS shard", -1, &stmt, nullptr);
+  sqlite3_bind_text(stmt, 1, path.c_str(), -1, SQLITE_TRANSIENT);
+  const int rc = sqlite3_step(stmt);
+  sqlite3_finalize(stmt);
+  if (rc != SQLITE_DONE) {
+    throw InputError("cannot open the results store '" + path + "': " + sqlite3_errmsg(impl_->db));
+  }
+  try {
+    exec("BEGIN IMMEDIATE");
+    for (const auto& [table, pk] : tables) {
+      // every peglab table has a key; runs' finished_at differs between two stores that
+      // both finished a run, and is not a result
+      if (pk.empty() || table == "runs") continue;
+      // a shard row unlike this store's row of the same key: two results for one run
+      std::string same_key;
+      for (const std::string& c : pk) {
+        same_key += (same_key.empty() ? "" : " AND ") + ("m." + c + " = d." + c);
+      }
+      std::string key_columns;
+      for (const std::string& c : pk) key_columns += (key_columns.empty() ? "d." : ", d.") + c;
+      const auto conflicts = query(fmt::format(
+          "SELECT {} FROM (SELECT * FROM shard.{} EXCEPT SELECT * FROM main.{}) AS d WHERE "
+          "EXISTS (SELECT 1 FROM main.{} AS m WHERE {}) LIMIT 1",
+          key_columns, table, table, table, same_key));
+      if (!conflicts.empty()) {
+        std::string key;
+        for (const std::string& v : conflicts.front()) key += (key.empty() ? "" : ", ") + v;
+        throw InputError(fmt::format(
+            "'{}' and the stores merged before it hold two different results for one run: "
+            "table {}, key ({}); they were not made from the same inputs and binary",
+            path, table, key));
+      }
+      exec(fmt::format("INSERT OR IGNORE INTO main.{} SELECT * FROM shard.{}", table, table));
+    }
+    // the finished marks, kept as the first store wrote them
+    exec("INSERT OR IGNORE INTO main.runs SELECT * FROM shard.runs");
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_exec(impl_->db, "DETACH DATABASE shard", nullptr, nullptr, nullptr);
+    throw;
+  }
+  exec("DETACH DATABASE shard");
 }
 
 std::string ResultStore::meta(const std::string& key) const {

@@ -28,6 +28,7 @@
 #include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/report.hpp"
 #include "peglab/experiments/store.hpp"
+#include "peglab/plugin/loader.hpp"
 
 namespace peglab {
 namespace {
@@ -1114,6 +1115,16 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   if (args.resume) ResultStore::check_resumable(store_path.string());
   ResultStore store(store_path.string());
   if (args.resume) check_same_inputs(store, spec, out.string());
+  const std::string shard =
+      args.shard_count > 0 ? fmt::format("{}/{}", args.shard_index, args.shard_count) : "";
+  if (args.resume && store.meta("shard") != shard) {
+    throw InputError(fmt::format(
+        "the results in '{}' are {}; this run is {}: resume with the same --shard, or merge",
+        out.string(),
+        store.meta("shard").empty() ? "a whole suite" : "shard " + store.meta("shard"),
+        shard.empty() ? "a whole suite" : "shard " + shard));
+  }
+  store.set_meta("shard", shard);
   store.set_meta("suite_file", spec.text);
   store.set_meta("suite_path", spec.path);
   for (const auto& [name, canonical] : spec.inputs) store.set_meta("input " + name, canonical);
@@ -1161,7 +1172,20 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
       }
     }
   }
-  const long phase2_count = [&] {
+  const bool sharded = args.shard_count > 0;
+  if (sharded) {
+    // the i-th independent run in the suite's order belongs to shard i mod N + 1: the
+    // same units whatever was finished before, so a resumed shard does only its own
+    std::vector<Unit> share;
+    for (std::size_t i = 0; i < phase1.size(); ++i) {
+      if (static_cast<int>(i % static_cast<std::size_t>(args.shard_count)) + 1 ==
+          args.shard_index) {
+        share.push_back(std::move(phase1[i]));
+      }
+    }
+    phase1 = std::move(share);
+  }
+  const long phase2_count = sharded ? 0 : [&] {
     long n = 0;
     for (const LearningGroup& g : spec.groups) {
       n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
@@ -1177,6 +1201,15 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
 
   const auto start = std::chrono::steady_clock::now();
   bool complete = run_units(phase1, store, jobs, "learning and landscapes", done, total, start);
+  if (complete && sharded) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    fmt::print(
+        "shard {}/{} finished: its runs are in {}; combine the shards with `peglab merge OUT "
+        "DIR_1 ... DIR_{}`\n",
+        args.shard_index, args.shard_count, store_path.string(), args.shard_count);
+    return 0;
+  }
   if (complete) {
     std::vector<Unit> phase2;
     for (const LearningGroup& g : spec.groups) {
@@ -1279,6 +1312,98 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   write_report(store, inputs, (out / "report.md").string());
   fmt::print("report: {}\n", (out / "report.md").string());
   return 0;
+}
+
+int run_merge(Catalog& catalog, const MergeArgs& args) {
+  if (args.shards.empty()) throw InputError("peglab merge: give at least one shard folder");
+  // what makes two stores parts of one suite: everything but the shard's own marks
+  const auto identity = [](const ResultStore& store) {
+    std::vector<std::pair<std::string, std::string>> kept;
+    for (auto& [key, value] : store.all_meta()) {
+      if (key == "shard" || key == "last_wall_seconds") continue;
+      kept.emplace_back(key, value);
+    }
+    return kept;
+  };
+  std::vector<std::string> stores;
+  std::vector<std::pair<std::string, std::string>> first;
+  std::set<std::string> seen;
+  for (const std::string& dir : args.shards) {
+    const fs::path path = fs::path(dir) / "results.sqlite";
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      throw InputError("shard '" + dir + "' holds no results.sqlite (made by `peglab suite " +
+                       "--shard K/N --out " + dir + "`)");
+    }
+    ResultStore::check_resumable(path.string());
+    if (!seen.insert(fs::weakly_canonical(path).string()).second) {
+      throw InputError("shard '" + dir + "' is named twice");
+    }
+    const ResultStore shard(path.string());
+    if (shard.meta("suite_file").empty()) {
+      throw InputError("shard '" + dir + "' is not a peglab suite store (no suite_file in meta)");
+    }
+    auto id = identity(shard);
+    if (stores.empty()) {
+      first = std::move(id);
+    } else if (id != first) {
+      std::string what = "its meta";
+      for (const auto& [key, value] : first) {
+        if (shard.meta(key) != value) {
+          what = key;
+          break;
+        }
+      }
+      throw InputError(fmt::format(
+          "shard '{}' is not a part of the same suite as '{}': its {} differs (another suite "
+          "file, input, plugin or peglab version)",
+          dir, args.shards.front(), what));
+    }
+    stores.push_back(path.string());
+  }
+  std::string suite_path = args.suite_file;
+  for (const auto& [key, value] : first) {
+    if (key == "suite_path" && suite_path.empty()) suite_path = value;
+  }
+  // the plugins the shards ran with, by path (their digests are compared on resume)
+  for (const auto& [key, value] : first) {
+    if (key.rfind("plugin ", 0) == 0) load_plugin(catalog, key.substr(7), "the shards' stores");
+  }
+
+  const fs::path out(args.out);
+  std::error_code error;
+  if (fs::exists(out, error) && !fs::is_directory(out, error)) {
+    throw InputError("'" + out.string() + "' exists and is not a folder");
+  }
+  fs::create_directories(out, error);
+  if (error) {
+    throw InputError("'" + out.string() + "': cannot create the folder: " + error.message());
+  }
+  const fs::path merged_path = out / "results.sqlite";
+  {
+    const FolderLock lock(out.string());
+    const bool existed = fs::exists(merged_path);
+    if (existed) ResultStore::check_resumable(merged_path.string());
+    ResultStore merged(merged_path.string());
+    if (existed && identity(merged) != first && !identity(merged).empty()) {
+      throw InputError("'" + merged_path.string() +
+                       "' holds the results of another suite: merge into another folder");
+    }
+    for (const auto& [key, value] : first) merged.set_meta(key, value);
+    merged.set_meta("shard", "");
+    for (const std::string& path : stores) {
+      merged.merge_from(path);
+      fmt::print("merged {}\n", path);
+    }
+  }
+  SuiteArgs finish;
+  finish.file = suite_path;
+  finish.out = args.out;
+  finish.jobs = args.jobs;
+  finish.resume = true;
+  finish.plot_script = args.plot_script;
+  finish.python = args.python;
+  return run_suite(catalog, finish);
 }
 
 }  // namespace peglab

@@ -56,6 +56,13 @@ class ResultStore {
   /// meta table: what the results were made from (the suite file's text).
   std::string meta(const std::string& key) const;
   void set_meta(const std::string& key, const std::string& value);
+  /// Copies every finished run of the store at path into this one, in one transaction
+  /// (peglab merge). A run both stores hold must have the same rows in both: then it is
+  /// kept once (merging is idempotent); if they differ, InputError naming the run's table
+  /// and key, and nothing is copied. Meta is not copied (the caller compares it).
+  void merge_from(const std::string& path);
+  /// Every meta key and value, by key.
+  std::vector<std::pair<std::string, std::string>> all_meta() const;
   /// Runs a query; every column is returned as text ("" for NULL), rows in query order.
   std::vector<std::vector<std::string>> query(const std::string& sql) const;
   /// Writes a query's result as CSV with a header row.

@@ -5,6 +5,7 @@
 // DIR/report.md. See experiments/seed_reproduction.toml for the format.
 
 #include <string>
+#include <vector>
 
 #include "peglab/plugin/catalog.hpp"
 
@@ -18,8 +19,32 @@ struct SuiteArgs {
   std::string plot_script;  ///< default: plots/plot_suite.py beside the suite file
   std::string python = "/usr/bin/python3";
   bool check = false;  ///< only check the suite file and every input it names, run nothing
+  /// --shard K/N (1 <= K <= N): run only the K-th of N shares of the independent runs
+  /// (learning, value grids, arrows, refinement: the i-th in the suite's order goes to
+  /// shard i mod N + 1), and no exports or report; `peglab merge` combines the shards and
+  /// runs what depends on their results (transfer, probes, filmstrip). 0/0: no sharding.
+  int shard_index = 0;
+  int shard_count = 0;
 };
 
 int run_suite(const Catalog& catalog, const SuiteArgs& args);
+
+/// `peglab merge OUT DIR...`: the shards' stores (from `suite --shard K/N --out DIR`)
+/// combined into OUT/results.sqlite, then the suite finished there as by `--resume`: the
+/// runs no shard made, transfer, probes and filmstrip, CSV exports, figures, report.
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> shards;  ///< folders, each with a results.sqlite
+  std::string suite_file;           ///< default: the path the shards recorded
+  int jobs = 0;
+  std::string plot_script;
+  std::string python = "/usr/bin/python3";
+};
+
+/// Refuses (InputError, exit 2, naming the folder) a shard that is missing or damaged,
+/// made from another suite file, other inputs, plugins or peglab version than the first,
+/// or holding a result that differs from another shard's for the same run. Merging the
+/// same shards again into OUT changes nothing.
+int run_merge(Catalog& catalog, const MergeArgs& args);
 
 }  // namespace peglab

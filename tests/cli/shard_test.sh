@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Shard and merge (issue 13): the mini suite run whole and as 3 shards merged gives
+# byte-identical CSVs; merging again changes nothing; a shard of another suite, or one
+# holding a different result for a run, is refused with exit 2 naming it.
+# Usage: shard_test.sh PEGLAB SOURCE_DIR OUT
+set -u
+peglab="$1"
+src="$2"
+out="$3"
+rm -rf "$out"
+mkdir -p "$out"
+cp "$src/tests/cli/mini_suite.toml" "$src/tests/cli/mini_dmp.toml" "$out/"
+cd "$out" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+run() {  # expected_status log command...
+  local want="$1" log="$2"
+  shift 2
+  "$@" >"$log" 2>&1
+  local got=$?
+  [ "$got" = "$want" ] || fail "$*: exit $got, expected $want ($(tail -5 "$log"))"
+}
+same_csvs() {  # dir_a dir_b what
+  local n=0
+  for f in "$1"/csv/*.csv; do
+    n=$((n + 1))
+    cmp -s "$f" "$2/csv/$(basename "$f")" || fail "$3: $(basename "$f") differs"
+  done
+  [ "$n" -ge 8 ] || fail "$3: only $n CSV files in $1/csv"
+}
+
+run 0 whole.log "$peglab" suite mini_suite.toml --out whole --jobs 2 --python /bin/false
+for k in 1 2 3; do
+  run 0 "shard$k.log" "$peglab" suite mini_suite.toml --shard "$k/3" --out "s$k" --jobs 1 --python /bin/false
+  grep -q "shard $k/3 finished" "shard$k.log" || fail "shard $k/3 did not say it finished"
+  [ -e "s$k/report.md" ] && fail "a shard wrote a report (only merge does)"
+done
+# the shares are disjoint and cover every independent run
+total=$(sqlite3 whole/results.sqlite "SELECT count(*) FROM runs WHERE kind NOT IN ('transfer', 'filmstrip', 'probe')")
+shares=0
+for k in 1 2 3; do shares=$((shares + $(sqlite3 "s$k/results.sqlite" "SELECT count(*) FROM runs"))); done
+[ "$shares" = "$total" ] || fail "the shards hold $shares independent runs, the whole suite $total"
+run 0 merge.log "$peglab" merge merged s1 s2 s3 --jobs 2 --python /bin/false
+same_csvs whole merged "whole vs 3 shards merged"
+[ -s merged/report.md ] || fail "merge wrote no report"
+
+# idempotent: merging the same shards again into the same folder
+run 0 merge_again.log "$peglab" merge merged s1 s2 s3 --python /bin/false
+same_csvs whole merged "merged twice"
+# shards merged in another order, and with a shard given twice refused
+run 0 merge_order.log "$peglab" merge merged_order s3 s1 s2 --python /bin/false
+same_csvs whole merged_order "shards in another order"
+run 2 merge_twice.log "$peglab" merge merged_dup s1 s1
+grep -q "shard 's1' is named twice" merge_twice.log || fail "a shard named twice: $(cat merge_twice.log)"
+
+# a shard of another suite (other seeds) is refused, named
+sed 's/^seeds = \[1, 2\]/seeds = [1, 3]/' mini_suite.toml >other_suite.toml
+run 0 other.log "$peglab" suite other_suite.toml --shard 1/3 --out other --python /bin/false
+run 2 merge_other.log "$peglab" merge merged_other s1 other
+grep -q "shard 'other' is not a part of the same suite as 's1'" merge_other.log ||
+  fail "another suite's shard: $(cat merge_other.log)"
+[ -e merged_other/results.sqlite ] && fail "a refused merge created a store"
+
+# two different results for one run: a copy of shard 1 with one result changed
+cp -r s1 s1_changed
+rm -f s1_changed/.peglab.lock
+sqlite3 s1_changed/results.sqlite "UPDATE learning_runs SET final_noise_free_cost = final_noise_free_cost + 1 WHERE rowid = (SELECT min(rowid) FROM learning_runs)"
+run 2 merge_conflict.log "$peglab" merge merged_conflict s1 s1_changed s2 s3
+grep -q "two different results for one run: table learning_runs" merge_conflict.log ||
+  fail "conflicting results: $(cat merge_conflict.log)"
+# a shard cannot be resumed as another shard or as the whole suite
+run 2 resume_other.log "$peglab" suite mini_suite.toml --shard 2/3 --out s1 --resume --python /bin/false
+grep -q "are shard 1/3; this run is shard 2/3" resume_other.log || fail "resume as another shard: $(cat resume_other.log)"
+run 2 bad_shard.log "$peglab" suite mini_suite.toml --shard 4/3 --out s4
+grep -q "a shard is K/N with 1 <= K <= N" bad_shard.log || fail "--shard 4/3: $(cat bad_shard.log)"
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "shard tests passed"
