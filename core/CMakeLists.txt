@@ -1,6 +1,7 @@
 # peglab::core - the engine-free vocabulary: world interface, parameters, registries,
 # random streams and the rollout runner. It must never include an engine header.
 add_library(peglab_core SHARED
+  src/disturbance.cpp
   src/errors.cpp
   src/params.cpp
   src/random.cpp

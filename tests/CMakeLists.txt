@@ -6,7 +6,7 @@ add_executable(peglab_unit_tests
   unit/main.cpp unit/params_test.cpp unit/registry_test.cpp unit/random_test.cpp
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
   unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp
-  unit/task_scene_test.cpp)
+  unit/task_scene_test.cpp unit/disturbance_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
   peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest)
 peglab_configure_target(peglab_unit_tests)
@@ -15,7 +15,7 @@ doctest_discover_tests(peglab_unit_tests)
 # The backend conformance suite: written once, run once per built backend; every
 # case appears in ctest as <case>_<backend>.
 add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_test.cpp
-  backends/refinement_test.cpp)
+  backends/refinement_test.cpp backends/disturbance_test.cpp)
 target_link_libraries(peglab_conformance_tests PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::experiments
   doctest::doctest)

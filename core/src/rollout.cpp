@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -111,12 +112,35 @@ RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task, int
   SceneRecorder scene;  // the scene checked before any engine sees it
   const BodyId recorded = task_.build(scene);
   check_task_scene(scene.bodies, recorded, task_.episode());
+  mass_ = scene.bodies[recorded.index].mass;
   body_ = task_.build(*world_);
   if (!(body_ == recorded)) {
     throw InputError(
         "the task's build() returned another controlled body on a second call: it "
         "must build the same scene every time");
   }
+}
+
+void RolloutRunner::set_disturbances(std::vector<Disturbance> disturbances) {
+  for (const Disturbance& d : disturbances) {
+    if (!std::isfinite(d.magnitude) || d.magnitude < 0.0 || !std::isfinite(d.direction) ||
+        !std::isfinite(d.time) || d.time < 0.0 || !std::isfinite(d.duration) || d.duration < 0.0) {
+      throw InputError(
+          "a disturbance needs a finite magnitude, time and duration >= 0 and a finite direction");
+    }
+  }
+  disturbances_ = std::move(disturbances);
+}
+
+Wrench RolloutRunner::disturbance_at(long long step) const {
+  Wrench w{};
+  for (const Scheduled& d : scheduled_) {
+    if (d.start >= 0 && step >= d.start && step < d.start + d.steps) {
+      w.fx += d.force.x;
+      w.fy += d.force.y;
+    }
+  }
+  return w;
 }
 
 void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
@@ -137,6 +161,22 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
   policy.begin_episode(ep);
   const double dt = physics_dt();
 
+  // the disturbances' physics steps: an impulse is one step of m dv / dt; a pulse lasts
+  // tau rounded to whole steps; a triggered one is placed when the first contact is seen
+  scheduled_.clear();
+  const auto steps_of = [&](double seconds) { return std::llround(seconds / dt); };
+  for (const Disturbance& d : disturbances_) {
+    Scheduled sd;
+    const double f = d.kind == DisturbanceKind::impulse ? mass_ * d.magnitude / dt : d.magnitude;
+    sd.force = Vec2{f * std::cos(d.direction), f * std::sin(d.direction)};
+    sd.steps = d.kind == DisturbanceKind::impulse ? 1 : std::max(1LL, steps_of(d.duration));
+    sd.start = d.at_first_contact ? -1 : steps_of(d.time);
+    scheduled_.push_back(sd);
+  }
+  const bool disturbed = !scheduled_.empty();
+  bool waiting = std::any_of(disturbances_.begin(), disturbances_.end(),
+                             [](const Disturbance& d) { return d.at_first_contact; });
+
   State s = make_state(world_->pose(body_), world_->velocity(body_));
   out.states[0] = s;
   for (int t = 0; t < ep.horizon; ++t) {
@@ -146,13 +186,33 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
     const Action a = policy.act(t, s, rng, record);
     out.actions[ti] = a;
     const Wrench w{a[0], a[1], a[2]};
-    for (int k = 0; k < substeps_; ++k) {
-      world_->apply_wrench(body_, w);  // a wrench lasts one physics step
-      world_->step(dt);
+    if (!disturbed) {
+      for (int k = 0; k < substeps_; ++k) {
+        world_->apply_wrench(body_, w);  // a wrench lasts one physics step
+        world_->step(dt);
+      }
+    } else {
+      const long long first = static_cast<long long>(t) * substeps_;
+      for (int k = 0; k < substeps_; ++k) {
+        const Wrench push = disturbance_at(first + k);
+        world_->apply_wrench(body_, Wrench{w.fx + push.fx, w.fy + push.fy, w.torque});
+        world_->step(dt);
+        // the trigger, seen at physics-step resolution (an impact can end within one
+        // control step): from the next physics step on, plus each delay
+        if (waiting && world_->contact_summary().count > 0) {
+          waiting = false;
+          for (std::size_t i = 0; i < disturbances_.size(); ++i) {
+            if (disturbances_[i].at_first_contact) {
+              scheduled_[i].start = first + k + 1 + steps_of(disturbances_[i].time);
+            }
+          }
+        }
+      }
     }
     s = make_state(world_->pose(body_), world_->velocity(body_));
     out.states[ti + 1] = s;
     out.contacts[ti] = world_->contact_summary();
+
     out.steps = t + 1;
     if (!a.allFinite() || !state_in_bounds(s, ep)) {
       out.diverged = true;

@@ -21,6 +21,7 @@
 #include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/plugins.hpp"
 #include "peglab/experiments/refine.hpp"
+#include "peglab/experiments/robustness.hpp"
 #include "peglab/experiments/settings.hpp"
 #include "peglab/experiments/suite.hpp"
 #include "peglab/plugin/loader.hpp"
@@ -410,6 +411,26 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
       ->check(kSeedCheck)
       ->capture_default_str();
 
+  RobustnessArgs robust_args;
+  CLI::App* robust = app.add_subcommand(
+      "robustness",
+      "a policy under the pushes of an experiment file's [disturbance]: success rate against "
+      "magnitude on every engine, with Wilson intervals and the 50%-success magnitude");
+  robust->add_option("experiment", robust_args.experiment, "experiment file with [disturbance]")
+      ->required();
+  robust
+      ->add_option("--backends", robust_args.backends,
+                   "comma-separated backends (default: every built backend)")
+      ->delimiter(',');
+  robust
+      ->add_option("--theta", robust_args.theta,
+                   "comma-separated policy parameters (default: the file's initial theta), e.g. "
+                   "a learned theta from learn.csv")
+      ->delimiter(',');
+  robust->add_option("--set", robust_args.sets, "table.key=value, as if the file said it");
+  robust->add_option("--out", robust_args.out, "write the table as CSV");
+  robust->add_flag("--check", robust_args.check, "check the file and options, run nothing");
+
   LearnArgs learn_args;
   CLI::App* learn = app.add_subcommand(
       "learn", "learn a policy as an experiment file says; one line and one CSV row per iteration");
@@ -487,6 +508,8 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
       load_plugin_path(catalog, env);
     }
     if (learn->parsed()) load_experiment_plugins(catalog, learn_args.experiment, learn_args.sets);
+    if (robust->parsed())
+      load_experiment_plugins(catalog, robust_args.experiment, robust_args.sets);
     if (suite->parsed()) load_suite_plugins(catalog, suite_args.file);
     if (!shard_text.empty()) {
       const auto slash = shard_text.find('/');
@@ -501,6 +524,7 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     if (compare->parsed()) return run_compare(catalog, compare_args);
     if (refine->parsed()) return run_refine(catalog, refine_args);
     if (check_task->parsed()) return run_check_task(catalog, check_args);
+    if (robust->parsed()) return run_robustness(catalog, robust_args);
     if (learn->parsed()) return run_learn(catalog, learn_args);
     if (suite->parsed()) return run_suite(catalog, suite_args);
     if (merge->parsed()) return run_merge(catalog, merge_args);

@@ -144,7 +144,8 @@ const ParamSet& LearningProblem::settings_for(const std::string& name) const {
 
 LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFile& file,
                                       const LearningOverrides& overrides) {
-  file.require_subtables_in("", {"experiment", "task", "policy", "learner", "backend", "cost"});
+  file.require_subtables_in(
+      "", {"experiment", "task", "policy", "learner", "backend", "cost", "disturbance"});
   file.require_keys_in("", {});
   file.require_keys_in("experiment", kExperimentKeys);
   file.require_subtables_in("learner", names_of(catalog.learners));

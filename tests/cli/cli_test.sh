@@ -55,6 +55,19 @@ for task in $("$peglab" list | awk '/^tasks:/{on=1;next} /^[a-z]/{on=0} on {prin
   expect_text "$out/stdout" "check-task: ok" "$task passes check-task"
 done
 
+# robustness: the learned-like forcing under lateral impulses before the slot, every engine;
+# a rerun gives the same table; pushes that large make it fail more often
+robust=(robustness "$(dirname "$0")/../../experiments/seed_dmp.toml" --theta 0.137,-0.204
+  --set 'disturbance.magnitudes=[0, 4]' --set 'disturbance.direction="lateral"'
+  --set 'disturbance.window=[0.05, 0.5]' --set disturbance.samples=6)
+expect_status 0 "robustness" "$peglab" "${robust[@]}" --out "$out/robust.csv"
+expect_text "$out/stdout" "50% success" "robustness gives the 50%-success magnitude"
+head -n 1 "$out/robust.csv" | grep -q '^backend,magnitude,samples,successes,diverged,wilson_low,wilson_high$' || fail "robustness CSV header"
+awk -F, 'NR > 1 && $2 == 0 && $4 != 6 {bad = 1} END {exit bad}' "$out/robust.csv" || fail "undisturbed episodes did not all succeed: $(cat "$out/robust.csv")"
+awk -F, 'NR > 1 && $2 == 4 && $4 == 6 {bad = 1} END {exit bad}' "$out/robust.csv" || fail "4 m/s lateral impulses never failed: $(cat "$out/robust.csv")"
+expect_status 0 "robustness again" "$peglab" "${robust[@]}" --out "$out/robust2.csv"
+cmp -s "$out/robust.csv" "$out/robust2.csv" || fail "robustness is not reproducible"
+
 expect_status 0 "forced rollout" "$peglab" rollout --policy dmp --set policy.theta_y=1.5
 expect_text "$out/stdout" "success: true" "the documented forcing inserts"
 grep -q "resolved: false" "$out/stdout" && fail "the default step flagged the forcing unresolved"

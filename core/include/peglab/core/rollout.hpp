@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "peglab/core/disturbance.hpp"
 #include "peglab/core/policy.hpp"
 #include "peglab/core/random.hpp"
 #include "peglab/core/task.hpp"
@@ -60,6 +61,11 @@ class RolloutRunner {
   /// Runs one episode from the task's initial state into out (buffers reused).
   void run(Policy& policy, RandomStream& rng, Trajectory& out);
 
+  /// Outside pushes on the actuated body in the following episodes (disturbance.hpp),
+  /// added to the policy's wrench; none by default. InputError on a non-finite or negative
+  /// magnitude, time or duration.
+  void set_disturbances(std::vector<Disturbance> disturbances);
+
   World& world() { return *world_; }
   const Task& task() const { return task_; }
   BodyId controlled_body() const { return body_; }
@@ -73,6 +79,17 @@ class RolloutRunner {
   const Task& task_;
   BodyId body_{};
   int substeps_ = 1;
+  double mass_ = 1.0;  // of the actuated body: an impulse dv is the force m dv / dt
+  std::vector<Disturbance> disturbances_;
+  // per disturbance in this episode: first physics step (global index; -1 not yet
+  // known), steps it lasts, and its force
+  struct Scheduled {
+    long long start = -1;
+    long long steps = 0;
+    Vec2 force{};
+  };
+  std::vector<Scheduled> scheduled_;
+  Wrench disturbance_at(long long step) const;
 };
 
 /// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state.

@@ -87,6 +87,10 @@ class ProblemRollouts {
   const Trajectory& trajectory() const { return trajectory_; }
   /// Whether the last run succeeded (and did not diverge).
   bool succeeded() const;
+  /// Outside pushes in the following runs (RolloutRunner::set_disturbances).
+  void set_disturbances(std::vector<Disturbance> disturbances) {
+    runner_.set_disturbances(std::move(disturbances));
+  }
 
  private:
   const LearningProblem& problem_;

@@ -1,0 +1,40 @@
+#include "peglab/core/disturbance.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "peglab/core/random.hpp"
+
+namespace peglab {
+
+std::vector<Disturbance> draw_disturbances(const DisturbanceSpec& spec, double magnitude,
+                                           int sample) {
+  RandomStream rng(StreamKey{spec.seed, kDisturbanceStream, static_cast<std::uint64_t>(sample), 0});
+  std::vector<Disturbance> out;
+  for (int i = 0; i < spec.count; ++i) {
+    Disturbance d;
+    d.kind = spec.kind;
+    d.magnitude = magnitude;
+    d.duration = spec.duration;
+    d.at_first_contact = spec.at_first_contact;
+    // two draws per disturbance whatever the settings, so that changing one setting does
+    // not shift the others' draws
+    const double u_direction = rng.uniform();
+    const double u_time = rng.uniform();
+    d.direction = spec.lateral ? (u_direction < 0.5 ? 0.0 : std::numbers::pi)
+                               : 2.0 * std::numbers::pi * u_direction;
+    d.time = spec.window_start + (spec.window_end - spec.window_start) * u_time;
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::pair<double, double> wilson_interval(int successes, int trials) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double z = 1.96, n = trials, p = successes / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+}  // namespace peglab

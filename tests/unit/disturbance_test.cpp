@@ -1,0 +1,99 @@
+// The engine-free parts of disturbances: draws (common random numbers), Wilson intervals,
+// the 50%-success magnitude, the [disturbance] table. The physics is
+// tests/backends/disturbance_test.cpp, on every engine.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "input_error.hpp"
+#include "peglab/core/disturbance.hpp"
+#include "peglab/core/errors.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+#include "peglab/experiments/robustness.hpp"
+
+namespace peglab {
+
+TEST_CASE("disturbance_draws_are_common_random_numbers") {
+  DisturbanceSpec spec;
+  spec.count = 2;
+  spec.window_start = 0.5;
+  spec.window_end = 1.5;
+  const auto small = draw_disturbances(spec, 0.1, 3);
+  const auto large = draw_disturbances(spec, 4.0, 3);
+  REQUIRE(small.size() == 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    // episode 3 sees the same directions and times at every magnitude
+    CHECK(small[i].direction == large[i].direction);
+    CHECK(small[i].time == large[i].time);
+    CHECK(small[i].magnitude == 0.1);
+    CHECK(large[i].magnitude == 4.0);
+    CHECK(small[i].time >= 0.5);
+    CHECK(small[i].time <= 1.5);
+  }
+  CHECK(small[0].direction != small[1].direction);
+  CHECK(draw_disturbances(spec, 0.1, 4)[0].time != small[0].time);  // another episode
+  // lateral: only +x or -x, and the times do not move when the direction rule changes
+  spec.lateral = true;
+  int left = 0;
+  for (int j = 0; j < 40; ++j) {
+    const Disturbance d = draw_disturbances(spec, 1.0, j)[0];
+    CHECK((d.direction == 0.0 || d.direction == std::numbers::pi));
+    left += d.direction == std::numbers::pi ? 1 : 0;
+  }
+  CHECK(left > 5);
+  CHECK(left < 35);
+  CHECK(draw_disturbances(spec, 0.1, 3)[0].time == small[0].time);
+}
+
+TEST_CASE("wilson_interval_known_answers") {
+  // (k, n) = (10, 20): centre 0.5, half-width 1.96 sqrt(0.25/20 + 1.96^2/1600) / (1 + 1.96^2/20)
+  const auto [lo, hi] = wilson_interval(10, 20);
+  const double z2 = 1.96 * 1.96;
+  const double half = 1.96 * std::sqrt(0.25 / 20 + z2 / 1600) / (1 + z2 / 20);
+  CHECK(lo == doctest::Approx(0.5 - half).epsilon(1e-12));
+  CHECK(hi == doctest::Approx(0.5 + half).epsilon(1e-12));
+  CHECK(lo == doctest::Approx(0.2993).epsilon(1e-3));
+  // none of 20: [0, z^2 / (n + z^2)]
+  const auto [lo0, hi0] = wilson_interval(0, 20);
+  CHECK(lo0 == 0.0);
+  CHECK(hi0 == doctest::Approx(z2 / (20 + z2)).epsilon(1e-12));
+  const auto [lo20, hi20] = wilson_interval(20, 20);
+  CHECK(hi20 == 1.0);
+  CHECK(lo20 == doctest::Approx(20 / (20 + z2)).epsilon(1e-12));
+}
+
+TEST_CASE("half_success_magnitude_interpolates_where_the_rate_falls_to_one_half") {
+  const std::vector<double> m = {0.0, 1.0, 2.0, 4.0};
+  CHECK(half_success_magnitude(m, {1.0, 0.9, 0.3, 0.0}) == doctest::Approx(1.0 + 0.4 / 0.6));
+  CHECK(std::isnan(half_success_magnitude(m, {1.0, 1.0, 0.8, 0.6})));
+  CHECK(half_success_magnitude(m, {0.4, 0.2, 0.0, 0.0}) == 0.0);
+  CHECK(half_success_magnitude(m, {1.0, 0.5, 0.0, 0.0}) == 1.0);
+}
+
+TEST_CASE("the_disturbance_table_is_checked_with_file_line_and_key") {
+  const auto spec = load_disturbance_spec(ExperimentFile::parse(
+      "[disturbance]\nkind = \"force\"\nmagnitudes = [0, 1, 2]\nduration = 0.2\n"
+      "direction = \"lateral\"\ntiming = \"first_contact\"\nwindow = [0.0, 0.1]\nsamples = 8\n",
+      "d.toml"));
+  REQUIRE(spec.has_value());
+  CHECK(spec->kind == DisturbanceKind::force_pulse);
+  CHECK(spec->magnitudes.size() == 3u);
+  CHECK(spec->duration == 0.2);
+  CHECK(spec->lateral);
+  CHECK(spec->at_first_contact);
+  CHECK(spec->samples == 8);
+  CHECK_FALSE(load_disturbance_spec(ExperimentFile::parse("[task]\nhorizon = 3\n", "n.toml")));
+  const auto refusal = [](const std::string& text) {
+    return test::input_error_of(
+        [&] { (void)load_disturbance_spec(ExperimentFile::parse(text, "d.toml")); });
+  };
+  CHECK(refusal("[disturbance]\nkind = \"kick\"\nmagnitudes = [1]\n").find("d.toml:2:") == 0);
+  CHECK(refusal("[disturbance]\nmagnitudes = [2, 1]\n").find("increasing") != std::string::npos);
+  CHECK(refusal("[disturbance]\nkind = \"impulse\"\n").find("needs 'magnitudes'") !=
+        std::string::npos);
+  CHECK(refusal("[disturbance]\nmagnitudes = [1]\nwindow = [2, 1]\n").find("d.toml:3:") == 0);
+  CHECK(refusal("[disturbance]\nmagnitudes = [1]\nsize = 3\n").find("size") != std::string::npos);
+}
+
+}  // namespace peglab
