@@ -836,6 +836,55 @@ def fig_refinement(csv_dir, figures_dir):
 # ---------------------------------------------------------------------------------------
 
 
+# ---------------------------------------------------------------------------------------
+# Robustness (seed section 6): success against push magnitude, DMP against linear policy
+# ---------------------------------------------------------------------------------------
+
+
+def wilson(k, n, z=1.96):
+    """Wilson score interval of k successes in n trials (as peglab's wilson_interval)."""
+    if n <= 0:
+        return 0.0, 1.0
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def fig_robustness(csv_dir, figures_dir):
+    rows = read_csv(os.path.join(csv_dir, "robustness.csv"),
+                    numeric=("magnitude", "samples", "successes"), text=("backend", "policy"))
+    if rows is None:
+        raise Skip("no csv/robustness.csv (the suite has no [robustness], or nothing learned)")
+    engines = engines_of(rows)
+    fig, axes = plt.subplots(1, len(engines), figsize=(4.2 * len(engines), 3.6), sharey=True,
+                             squeeze=False, constrained_layout=True)
+    fig.suptitle("Success under pushes, pooled over learned policies (Wilson 95% intervals)")
+    for ax, engine in zip(axes[0], engines):
+        for policy, style in (("dmp", "o-"), ("linear_gaussian", "s--")):
+            sums = {}
+            for r in rows:
+                if r["backend"] == engine and r["policy"] == policy:
+                    k, n = sums.get(r["magnitude"], (0, 0))
+                    sums[r["magnitude"]] = (k + r["successes"], n + r["samples"])
+            if not sums:
+                continue
+            ms = sorted(sums)
+            rate = [sums[m][0] / sums[m][1] for m in ms]
+            lo = [wilson(*sums[m])[0] for m in ms]
+            hi = [wilson(*sums[m])[1] for m in ms]
+            ax.fill_between(ms, lo, hi, alpha=0.2)
+            ax.plot(ms, rate, style, label=policy)
+        ax.set_title(engine)
+        ax.set_xlabel("push magnitude")
+        ax.axhline(0.5, color="0.6", linewidth=0.8)
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(True, color="0.9", linewidth=0.6)
+        ax.legend(loc="lower left")
+    axes[0][0].set_ylabel("success rate")
+    return save(fig, figures_dir, "robustness.png")
+
+
 FIGURES = [
     ("fig1_filmstrip.png", fig_filmstrip, ()),
     ("fig2_fd.png", fig_value_arrows, ("fd", 2, "FD gradient")),
@@ -845,6 +894,7 @@ FIGURES = [
     ("transfer.png", fig_transfer, ()),
     ("transfer_reference.png", fig_transfer, ("reference",)),
     ("refinement.png", fig_refinement, ()),
+    ("robustness.png", fig_robustness, ()),
 ]
 
 

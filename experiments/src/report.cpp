@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include <optional>
 #include <sstream>
 
+#include "peglab/core/disturbance.hpp"
 #include "peglab/core/errors.hpp"
+#include "peglab/experiments/robustness.hpp"
 
 namespace peglab {
 namespace {
@@ -849,6 +852,79 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
 
   if (in.refinement.enabled) r += discretisation_section(store, in);
 
+  // seed section 6: robustness to pushes, DMP against the linear policy
+  std::vector<std::string> robustness_claims;
+  const auto half_text = [](double h) {
+    return std::isnan(h) ? std::string("above the grid")
+           : h == 0.0    ? std::string("below the grid")
+                         : fmt::format("{:.3g}", h);
+  };
+  if (in.robustness) {
+    line("## Robustness to pushes (the seed's section 6)");
+    line();
+    line(
+        "Learned policies (every learned run of the groups in [robustness]) rerun on their own "
+        "engine, noise-free, under " +
+        in.robustness_text +
+        ". Success per magnitude pooled over the learned runs of one policy kind, with its "
+        "Wilson 95% interval; the 50% magnitude is where the pooled rate falls to one half "
+        "(linear between magnitudes). Data: `csv/robustness.csv`; figure: "
+        "`figures/robustness.png`.");
+    line();
+    line("| engine | policy | runs | magnitude: successes / episodes [Wilson 95%] | 50% at |");
+    line("|---|---|---|---|---|");
+    for (const std::string& b : in.backends) {
+      std::map<std::string, std::vector<std::array<double, 4>>> curves;  // m, k, n, runs
+      for (const auto& row : store.query(fmt::format(
+               "SELECT policy, magnitude, sum(successes), sum(samples), count(*) FROM robustness "
+               "WHERE backend = '{}' GROUP BY policy, magnitude ORDER BY policy, magnitude",
+               b))) {
+        curves[row[0]].push_back(
+            {std::stod(row[1]), std::stod(row[2]), std::stod(row[3]), std::stod(row[4])});
+      }
+      std::map<std::string, double> half;
+      for (const auto& [policy, points] : curves) {
+        std::string cells;
+        std::vector<double> ms, rates;
+        for (const auto& [m, k, n, runs] : points) {
+          const auto [lo, hi] = wilson_interval(static_cast<int>(k), static_cast<int>(n));
+          cells += fmt::format("{}{:g}: {:.0f}/{:.0f} [{:.2f}, {:.2f}]", cells.empty() ? "" : "; ",
+                               m, k, n, lo, hi);
+          ms.push_back(m);
+          rates.push_back(k / n);
+        }
+        half[policy] = half_success_magnitude(ms, rates);
+        line(fmt::format("| {} | {} | {:.0f} | {} | {} |", b, policy, points.front()[3], cells,
+                         half_text(half[policy])));
+      }
+      if (curves.count("dmp") > 0 && curves.count("linear_gaussian") > 0) {
+        // the claim: separated intervals at some magnitude, in one direction only
+        bool linear_better = false, dmp_better = false;
+        const auto& d = curves.at("dmp");
+        const auto& l = curves.at("linear_gaussian");
+        for (const auto& dp : d) {
+          for (const auto& lp : l) {
+            if (dp[0] != lp[0]) continue;
+            const auto di = wilson_interval(static_cast<int>(dp[1]), static_cast<int>(dp[2]));
+            const auto li = wilson_interval(static_cast<int>(lp[1]), static_cast<int>(lp[2]));
+            if (li.first > di.second) linear_better = true;
+            if (di.first > li.second) dmp_better = true;
+          }
+        }
+        const std::string verdict = linear_better && !dmp_better   ? "agrees"
+                                    : dmp_better && !linear_better ? "does not agree"
+                                                                   : "inconclusive";
+        robustness_claims.push_back(fmt::format(
+            "- **{}, section 6: \"the linear stochastic policy is much better suited for the "
+            "task … no matter what outside forces interact with the system\"** — {}. 50% "
+            "success at: linear {}, DMP {} (a verdict needs the Wilson intervals apart at some "
+            "magnitude, and never the other way).",
+            b, verdict, half_text(half["linear_gaussian"]), half_text(half["dmp"])));
+      }
+    }
+    line();
+  }
+
   // the seed report's claims: about its task, so checked on the groups that run it
   line("## The seed report's claims, checked");
   line();
@@ -964,6 +1040,7 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
           noisiest.empty() ? "–" : noisiest));
     }
   }
+  for (const std::string& c : robustness_claims) line(c);
   line();
   r += claims_across_steps(in, claims);
 

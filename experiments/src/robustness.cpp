@@ -13,12 +13,15 @@
 
 namespace peglab {
 
-std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file) {
-  if (!file.has_table("disturbance")) return std::nullopt;
-  const std::string t = "disturbance";
+std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
+                                                     const std::string& t,
+                                                     const std::vector<std::string>& other_keys) {
+  if (!file.has_table(t)) return std::nullopt;
   file.require_leaf(t);
-  file.require_keys_in(t, {"kind", "magnitudes", "duration", "direction", "timing", "window",
-                           "count", "samples", "seed"});
+  std::vector<std::string> keys = {"kind",   "magnitudes", "duration", "direction", "timing",
+                                   "window", "count",      "samples",  "seed"};
+  keys.insert(keys.end(), other_keys.begin(), other_keys.end());
+  file.require_keys_in(t, keys);
   DisturbanceSpec spec;
   const std::string kind = file.string(t, "kind").value_or("impulse");
   if (kind != "impulse" && kind != "force") {
@@ -28,7 +31,7 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file)
   }
   spec.kind = kind == "impulse" ? DisturbanceKind::impulse : DisturbanceKind::force_pulse;
   const auto magnitudes = file.reals(t, "magnitudes");
-  if (!magnitudes) throw InputError(file.where(t, "") + "[disturbance] needs 'magnitudes'");
+  if (!magnitudes) throw InputError(file.where(t, "") + "[" + t + "] needs 'magnitudes'");
   for (std::size_t i = 0; i < magnitudes->size(); ++i) {
     const double m = (*magnitudes)[i];
     if (!(m >= 0.0) || !std::isfinite(m) || (i > 0 && !(m > (*magnitudes)[i - 1]))) {

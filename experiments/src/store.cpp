@@ -51,6 +51,9 @@ CREATE TABLE IF NOT EXISTS refinement_pairs(point INTEGER, substeps INTEGER, bac
 CREATE TABLE IF NOT EXISTS probes(backend TEXT, theta_y REAL, theta_theta REAL,
   substeps INTEGER, samples INTEGER, successes INTEGER, success INTEGER, indeterminate INTEGER,
   PRIMARY KEY(backend, theta_y, theta_theta));
+CREATE TABLE IF NOT EXISTS robustness(grp TEXT, policy TEXT, backend TEXT, learner TEXT,
+  seed INTEGER, magnitude REAL, samples INTEGER, successes INTEGER, diverged INTEGER,
+  PRIMARY KEY(grp, backend, learner, seed, magnitude));
 CREATE TABLE IF NOT EXISTS filmstrip(backend TEXT, learner TEXT, seed INTEGER, step INTEGER,
   x REAL, y REAL, theta REAL, diverged INTEGER, PRIMARY KEY(backend, step));
 )";

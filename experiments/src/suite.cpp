@@ -27,6 +27,7 @@
 #include "peglab/experiments/process.hpp"
 #include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/report.hpp"
+#include "peglab/experiments/robustness.hpp"
 #include "peglab/experiments/store.hpp"
 #include "peglab/plugin/loader.hpp"
 
@@ -90,6 +91,10 @@ struct SuiteSpec {
   std::vector<std::pair<std::string, std::string>> inputs;
   /// every plugin the catalog loaded (--plugin, PEGLAB_PLUGIN_PATH, files' plugins keys)
   std::vector<PluginRecord> plugins;
+  /// [robustness]: the learned policies of these groups under the pushes of `pushes`
+  bool robustness = false;
+  std::vector<std::string> robustness_groups;
+  DisturbanceSpec pushes;
 };
 
 std::string read_text(const std::string& path) {
@@ -133,7 +138,8 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   spec.text = read_text(path);
   const ExperimentFile file = ExperimentFile::parse(spec.text, path);
   const fs::path folder = fs::path(path).parent_path();
-  file.require_subtables_in("", {"suite", "learning", "landscape", "refinement", "filmstrip"});
+  file.require_subtables_in(
+      "", {"suite", "learning", "landscape", "refinement", "filmstrip", "robustness"});
   file.require_keys_in("", {});
   file.require_keys_in("learning", {});
   for (const char* table : {"suite", "landscape", "filmstrip", "refinement"}) {
@@ -399,6 +405,20 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
         r.points.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()));
       }
     }
+  }
+  if (const auto pushes = load_disturbance_spec(file, "robustness", {"groups"})) {
+    spec.robustness = true;
+    spec.pushes = *pushes;
+    std::vector<std::string> all;
+    for (const LearningGroup& g : spec.groups) all.push_back(g.name);
+    spec.robustness_groups = file.strings("robustness", "groups").value_or(all);
+    for (const std::string& name : spec.robustness_groups) {
+      if (std::find(all.begin(), all.end(), name) == all.end()) {
+        throw InputError(file.where("robustness", "groups") + "no [learning." + name +
+                         "] in this suite");
+      }
+    }
+    require_unique(file, "robustness", "groups", spec.robustness_groups);
   }
   spec.filmstrip_group = file.string("filmstrip", "group")
                              .value_or(spec.groups.empty() ? "" : spec.groups.front().name);
@@ -717,6 +737,42 @@ Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const Learnin
   return u;
 }
 
+// Seed section 6: a learned policy on its own engine under the [robustness] pushes, every
+// magnitude, the same draws (common random numbers) for every policy and engine
+Unit robustness_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
+                     const std::string& backend, const std::string& learner, std::uint64_t seed,
+                     const ResultStore& store) {
+  Unit u;
+  u.key = fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed);
+  u.kind = "robustness";
+  const auto found = store.query(
+      fmt::format("SELECT theta, learned FROM learning_runs WHERE key = 'learn/{}/{}/{}/{}'",
+                  g.name, backend, learner, seed));
+  if (found.empty()) throw RunError("robustness needs the finished run " + u.key.substr(11));
+  const bool learned = found[0][1] == "1";
+  LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  u.run = [&catalog, &spec, problem = std::move(problem), theta = split_theta(found[0][0]), learned,
+           group = g.name, backend, learner, seed]() -> std::vector<StoreRows> {
+    StoreRows rows{"robustness", {}};
+    if (!learned) return {rows};  // only policies that learned the task
+    ProblemRollouts rollouts(problem, &catalog.backends.at(backend));
+    for (const double magnitude : spec.pushes.magnitudes) {
+      long long successes = 0, diverged = 0;
+      for (int j = 0; j < spec.pushes.samples; ++j) {
+        rollouts.set_disturbances(draw_disturbances(spec.pushes, magnitude, j));
+        (void)rollouts.run(theta, StreamKey{seed}, true);
+        successes += rollouts.succeeded() ? 1 : 0;
+        diverged += rollouts.trajectory().diverged ? 1 : 0;
+      }
+      rows.rows.push_back({group, problem.policy_name, backend, learner,
+                           static_cast<long long>(seed), magnitude,
+                           static_cast<long long>(spec.pushes.samples), successes, diverged});
+    }
+    return {rows};
+  };
+  return u;
+}
+
 StoreValue real_or_null(double v) { return std::isnan(v) ? StoreValue{} : StoreValue{v}; }
 
 // One point of the refinement study: its ladder on every engine (run_refinement).
@@ -953,6 +1009,12 @@ void write_geometry(const Task& task, const std::string& path) {
 
 void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path& csv) {
   fs::create_directories(csv);
+  if (spec.robustness) {
+    store.export_csv(
+        "SELECT grp AS \"group\", policy, backend, learner, seed, magnitude, samples, "
+        "successes, diverged FROM robustness ORDER BY grp, backend, learner, seed, magnitude",
+        (csv / "robustness.csv").string());
+  }
   store.export_csv(
       "SELECT grp AS \"group\", backend, policy, learner, seed, iteration, rollouts, "
       "batch_mean_cost, "
@@ -1191,6 +1253,12 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
       n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
     }
     n += probing ? static_cast<long>(spec.backends.size()) : 0;
+    for (const LearningGroup& g : spec.groups) {
+      if (spec.robustness &&
+          std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) > 0) {
+        n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
+      }
+    }
     return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
   }();
   const long total = static_cast<long>(phase1.size()) + phase2_count;
@@ -1228,6 +1296,22 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
         for (const std::string& backend : spec.backends) {
           if (!finished.count("filmstrip/" + backend)) {
             phase2.push_back(filmstrip_unit(catalog, spec, g, backend, store));
+          }
+        }
+      }
+    }
+    for (const LearningGroup& g : spec.groups) {
+      if (!spec.robustness ||
+          std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) == 0) {
+        continue;
+      }
+      for (const std::string& backend : spec.backends) {
+        for (const std::string& learner : g.learners) {
+          for (std::uint64_t seed : spec.seeds) {
+            if (!finished.count(
+                    fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed))) {
+              phase2.push_back(robustness_unit(catalog, spec, g, backend, learner, seed, store));
+            }
           }
         }
       }
@@ -1305,6 +1389,19 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     inputs.refinement.control_period = spec.groups.front().base.task->episode().control_period;
   }
   inputs.seeds = spec.seeds;
+  inputs.robustness = spec.robustness;
+  if (spec.robustness) {
+    const DisturbanceSpec& d = spec.pushes;
+    inputs.robustness_text = fmt::format(
+        "{} per episode, {}, {} {}..{} s; {} episodes per magnitude and learned policy "
+        "(draw seed {}; the same draws for every policy and engine)",
+        d.kind == DisturbanceKind::impulse
+            ? "velocity impulses [m/s], " + std::to_string(d.count)
+            : fmt::format("force pulses of {} s [N], {}", d.duration, d.count),
+        d.lateral ? "lateral (±x)" : "directions uniform on the circle",
+        d.at_first_contact ? "delay after the first contact" : "at a time in", d.window_start,
+        d.window_end, d.samples, d.seed);
+  }
   for (const PluginRecord& p : spec.plugins) inputs.plugins.emplace_back(p.path, p.sha256);
   inputs.figures_note = figures_note;
   inputs.wall_seconds = seconds;

@@ -24,8 +24,14 @@ grep -q "## Discretisation: what changes with the physics step" "$out/a/report.m
   fail "report has no Discretisation part"
 grep -q "### The value grid at both steps" "$out/a/report.md" || fail "report has no grid at both steps"
 grep -q "rerun at the reference step" "$out/a/report.md" || fail "report has no learned policies rerun"
+grep -q "## Robustness to pushes (the seed's section 6)" "$out/a/report.md" || fail "report has no robustness part"
+grep -q "^| box2d | dmp | " "$out/a/report.md" || fail "report has no robustness row for the DMP on box2d"
+# every learned run of group dmp at both magnitudes, 3 episodes each
+learned=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM learning_runs WHERE grp = 'dmp' AND learned = 1")
+pushed=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM robustness WHERE samples = 3")
+[ "$pushed" = "$((2 * learned))" ] || fail "robustness rows: $pushed, expected 2 per learned run ($learned)"
 for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry refinement \
-  refinement_pairs probes; do
+  refinement_pairs probes robustness; do
   [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
 done
 grep -q "## Learning: dmp_changed" "$out/a/report.md" || fail "report has no table for the second group"
