@@ -49,20 +49,11 @@ std::string rollout_problem(const Trajectory& tr, const EpisodeSpec& ep) {
 int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
   const TaskEntry& task_entry = catalog.tasks.at(args.task);
   const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  std::vector<const BackendEntry*> backends;
-  if (args.backends.empty()) {
-    for (const BackendEntry& b : catalog.backends.entries()) {
-      if (b.built) backends.push_back(&b);
-    }
-  } else {
-    for (const std::string& name : args.backends) backends.push_back(&catalog.backends.at(name));
-  }
-  if (backends.empty()) throw InputError("--backends: no built backend to check on");
+  const std::vector<const BackendEntry*> backends =
+      chosen_backends(catalog.backends, args.backends, "check on");
   RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
-  for (const BackendEntry* b : backends) {
-    if (!b->built) b->create();  // throws the "not built" message
+  for (const BackendEntry* b : backends)
     params.backends.emplace_back(b->name, b->default_settings());
-  }
   apply_settings(params, args.sets);
 
   fmt::print("check-task {} (origin: {}) with policy {}, seed {}\n", task_entry.name,

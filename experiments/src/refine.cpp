@@ -386,19 +386,11 @@ std::string study_csv(const RefinementStudy& st) {
 int run_refine(const Catalog& catalog, const RefineArgs& args) {
   const TaskEntry& task_entry = catalog.tasks.at(args.task);
   const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  std::vector<const BackendEntry*> backends;
-  if (args.backends.empty()) {
-    for (const BackendEntry& b : catalog.backends.entries()) {
-      if (b.built) backends.push_back(&b);
-    }
-  } else {
-    for (const std::string& name : args.backends) backends.push_back(&catalog.backends.at(name));
-  }
-  if (backends.empty()) throw InputError("--backends: no backend to refine on");
+  const std::vector<const BackendEntry*> backends =
+      chosen_backends(catalog.backends, args.backends, "refine on");
   RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
   std::vector<std::string> names;
   for (const BackendEntry* b : backends) {
-    if (!b->built) b->create();  // throws the "not built" message
     params.backends.emplace_back(b->name, b->default_settings());
     names.push_back(b->name);
   }

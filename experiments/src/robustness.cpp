@@ -10,6 +10,7 @@
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/settings.hpp"
 
 namespace peglab {
 
@@ -115,18 +116,8 @@ int run_robustness(const Catalog& catalog, const RobustnessArgs& args) {
       theta[static_cast<Eigen::Index>(i)] = args.theta[i];
     }
   }
-  std::vector<const BackendEntry*> backends;
-  if (args.backends.empty()) {
-    for (const BackendEntry& b : catalog.backends.entries()) {
-      if (b.built) backends.push_back(&b);
-    }
-  } else {
-    for (const std::string& name : args.backends) {
-      const BackendEntry& b = catalog.backends.at(name);
-      if (!b.built) b.create();  // the "not built" message
-      backends.push_back(&b);
-    }
-  }
+  const std::vector<const BackendEntry*> backends =
+      chosen_backends(catalog.backends, args.backends, "push on");
   std::FILE* csv = nullptr;
   if (!args.out.empty()) {
     csv = std::fopen(args.out.c_str(), "w");

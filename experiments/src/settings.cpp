@@ -46,4 +46,23 @@ void apply_settings(RunParams& params, const std::vector<std::string>& assignmen
   }
 }
 
+std::vector<const BackendEntry*> chosen_backends(const Registry<BackendEntry>& registry,
+                                                 const std::vector<std::string>& names,
+                                                 const std::string& what) {
+  std::vector<const BackendEntry*> backends;
+  if (names.empty()) {
+    for (const BackendEntry& b : registry.entries()) {
+      if (b.built) backends.push_back(&b);
+    }
+  } else {
+    for (const std::string& name : names) {
+      const BackendEntry& b = registry.at(name);
+      if (!b.built) b.create();  // throws the "not built" message
+      backends.push_back(&b);
+    }
+  }
+  if (backends.empty()) throw InputError("--backends: no backend to " + what);
+  return backends;
+}
+
 }  // namespace peglab
