@@ -71,20 +71,18 @@ void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
                      ": rollouts start from the body, while policies (the DMP) read "
                      "initial_state; set initial_state to the body's pose and velocity");
   }
-  if (!state_in_bounds(episode.initial_state, episode)) {
-    throw InputError("the task's start " + describe_state(episode.initial_state) +
-                     " lies outside its divergence bounds (position_bound " +
-                     fmt::format("{:g}, angle_bound {:g}, speed_bound {:g}", episode.position_bound,
-                                 episode.angle_bound, episode.speed_bound) +
-                     "): every rollout would be flagged diverged at once");
-  }
-  if (!state_in_bounds(episode.goal, episode)) {
-    throw InputError("the task's goal " + describe_state(episode.goal) +
-                     " lies outside its divergence bounds (position_bound " +
-                     fmt::format("{:g}, angle_bound {:g}, speed_bound {:g}", episode.position_bound,
-                                 episode.angle_bound, episode.speed_bound) +
-                     "): a rollout that reached it would be flagged diverged");
-  }
+  // start and goal: a state outside the divergence box ends every rollout that meets it
+  const auto require_in_bounds = [&](const char* what, const State& state, const char* why) {
+    if (state_in_bounds(state, episode)) return;
+    throw InputError(fmt::format(
+        "the task's {} {} lies outside its divergence bounds (position_bound {:g}, angle_bound "
+        "{:g}, speed_bound {:g}): {}",
+        what, describe_state(state), episode.position_bound, episode.angle_bound,
+        episode.speed_bound, why));
+  };
+  require_in_bounds("start", episode.initial_state,
+                    "every rollout would be flagged diverged at once");
+  require_in_bounds("goal", episode.goal, "a rollout that reached it would be flagged diverged");
   check_start_overlaps(bodies);
 }
 

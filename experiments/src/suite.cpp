@@ -642,23 +642,31 @@ Unit arrow_unit(const Catalog& catalog, const LandscapeSpec& l, const std::strin
   return u;
 }
 
+// The learned theta of a finished learning run and whether it learned the task, for the
+// runs that evaluate learned policies (transfer, robustness; `who` names them in errors)
+std::pair<Eigen::VectorXd, bool> learned_run(const ResultStore& store, const std::string& group,
+                                             const std::string& backend, const std::string& learner,
+                                             std::uint64_t seed, const std::string& who) {
+  const std::string key = fmt::format("learn/{}/{}/{}/{}", group, backend, learner, seed);
+  const auto found =
+      store.query("SELECT theta, learned FROM learning_runs WHERE key = '" + key + "'");
+  if (found.empty()) throw RunError(who + " needs the finished run " + key);
+  return {split_theta(found[0][0]), found[0][1] == "1"};
+}
+
 Unit transfer_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
                    const std::string& source, const std::string& learner, std::uint64_t seed,
                    const ResultStore& store) {
   Unit u;
   u.key = fmt::format("transfer/{}/{}/{}/{}", g.name, source, learner, seed);
   u.kind = "transfer";
-  const auto found = store.query(
-      fmt::format("SELECT theta, learned FROM learning_runs WHERE key = 'learn/{}/{}/{}/{}'",
-                  g.name, source, learner, seed));
-  if (found.empty()) throw RunError("transfer needs the finished run " + u.key.substr(9));
-  const bool learned = found[0][1] == "1";
+  const auto [theta, learned] = learned_run(store, g.name, source, learner, seed, u.kind);
   LearningProblem problem = with_learner(g.base, *g.experiment, learner);
   // at the group's own step, and (with a refinement study) at the reference step
   std::vector<std::pair<int, std::string>> steps = {{0, "production"}};
   if (spec.refinement.enabled) steps.emplace_back(spec.refinement.reference_substeps, "reference");
-  u.run = [&catalog, &spec, problem = std::move(problem), theta = split_theta(found[0][0]), learned,
-           steps, group = g.name, source, learner, seed]() -> std::vector<StoreRows> {
+  u.run = [&catalog, &spec, problem = std::move(problem), theta, learned, steps, group = g.name,
+           source, learner, seed]() -> std::vector<StoreRows> {
     StoreRows rows{"transfer", {}};
     if (!learned) return {rows};  // only policies that learned the task on their engine
     for (const auto& [substeps, role] : steps) {
@@ -745,14 +753,10 @@ Unit robustness_unit(const Catalog& catalog, const SuiteSpec& spec, const Learni
   Unit u;
   u.key = fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed);
   u.kind = "robustness";
-  const auto found = store.query(
-      fmt::format("SELECT theta, learned FROM learning_runs WHERE key = 'learn/{}/{}/{}/{}'",
-                  g.name, backend, learner, seed));
-  if (found.empty()) throw RunError("robustness needs the finished run " + u.key.substr(11));
-  const bool learned = found[0][1] == "1";
+  const auto [theta, learned] = learned_run(store, g.name, backend, learner, seed, u.kind);
   LearningProblem problem = with_learner(g.base, *g.experiment, learner);
-  u.run = [&catalog, &spec, problem = std::move(problem), theta = split_theta(found[0][0]), learned,
-           group = g.name, backend, learner, seed]() -> std::vector<StoreRows> {
+  u.run = [&catalog, &spec, problem = std::move(problem), theta, learned, group = g.name, backend,
+           learner, seed]() -> std::vector<StoreRows> {
     StoreRows rows{"robustness", {}};
     if (!learned) return {rows};  // only policies that learned the task
     ProblemRollouts rollouts(problem, &catalog.backends.at(backend));

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/core/scene_recorder.hpp"
 #include "peglab/experiments/refine.hpp"
 
 namespace peglab {
@@ -158,37 +159,10 @@ TEST_CASE("trajectory_distance_is_infinite_for_a_diverged_run_and_impact_speed_r
   CHECK(impact_speed(a) == doctest::Approx(5.0));
 }
 
-namespace {
-
-// Records what is added; the rest of World is not needed here.
-class Recorder final : public World {
- public:
-  std::vector<BodyDef> bodies;
-  BodyId add_body(const BodyDef& def) override {
-    bodies.push_back(def);
-    return BodyId{static_cast<std::uint32_t>(bodies.size() - 1)};
-  }
-  void set_gravity(Vec2) override {}
-  void apply_wrench(BodyId, const Wrench&) override {}
-  void step(double) override {}
-  Pose pose(BodyId id) const override { return bodies[id.index].pose; }
-  Twist velocity(BodyId id) const override { return bodies[id.index].velocity; }
-  ContactSummary contact_summary() const override { return {}; }
-  void contacts(std::vector<ContactPoint>& out) const override { out.clear(); }
-  void reset() override {}
-  const Capabilities& capabilities() const override { return caps_; }
-  std::size_t body_count() const override { return bodies.size(); }
-
- private:
-  Capabilities caps_{};
-};
-
-}  // namespace
-
 TEST_CASE("perturbed_world_moves_only_dynamic_bodies_within_eps_and_by_key") {
   auto build = [](const StreamKey& key) {
-    auto inner = std::make_unique<Recorder>();
-    Recorder* seen = inner.get();
+    auto inner = std::make_unique<SceneRecorder>();
+    SceneRecorder* seen = inner.get();
     std::unique_ptr<World> w = perturbed_world(std::move(inner), 1e-3, key);
     BodyDef wall;
     wall.type = BodyType::fixed;
