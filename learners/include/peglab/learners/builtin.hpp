@@ -5,11 +5,9 @@
 
 namespace peglab {
 
-/// Registers "fd", "pi2" and "reinforce", each made from its ParamSet and a LearnerSetup
-/// (initial theta, PI^2 groups, the learner's stream key). Parameters (`peglab list
-/// --params`): fd: learning_rate, delta, rollouts_per_estimate, perturbation,
-/// perturbation_count, divergence_penalty; reinforce: learning_rate, batch_size, baseline;
-/// pi2: batch_size, h, control_cost.
+/// Registers "fd", "reinforce", "pi2", "pibb", "cem" and "cmaes", each made from its
+/// ParamSet and a LearnerSetup (initial theta, PI^2 groups, [cost] control_cost, the
+/// learner's stream key). Their parameters: `peglab list --params`.
 void register_builtin_learners(Registry<LearnerEntry>& registry);
 
 }  // namespace peglab

@@ -1,5 +1,6 @@
 #pragma once
-// The ask/tell interface of a policy-search learner (FD, REINFORCE, PI^2, PI^BB, CEM).
+// The ask/tell interface of a policy-search learner (FD, REINFORCE, PI^2, PI^BB, CEM,
+// CMA-ES).
 //
 // A learner sees only numbers: the parameter vectors it proposes and, for each rollout,
 // a RolloutSample (its costs and exploration records). It never sees a task, an engine
