@@ -15,7 +15,7 @@ doctest_discover_tests(peglab_unit_tests)
 # The backend conformance suite: written once, run once per built backend; every
 # case appears in ctest as <case>_<backend>.
 add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_test.cpp
-  backends/refinement_test.cpp backends/disturbance_test.cpp)
+  backends/refinement_test.cpp backends/disturbance_test.cpp backends/multi_body_test.cpp)
 target_link_libraries(peglab_conformance_tests PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::experiments
   doctest::doctest)

@@ -39,16 +39,17 @@ std::string describe_state(const State& s) {
 
 }  // namespace
 
-void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
-                      const EpisodeSpec& episode) {
-  if (controlled.index >= bodies.size()) {
-    throw InputError(fmt::format(
-        "the task's build() returned body #{} as the controlled one but added {} bodies",
-        controlled.index, bodies.size()));
+std::vector<BodyId> check_task_scene(const Task& task, const std::vector<BodyDef>& bodies,
+                                     BodyId actuated) {
+  const EpisodeSpec& episode = task.episode();
+  if (actuated.index >= bodies.size()) {
+    throw InputError(
+        fmt::format("the task's build() returned body #{} as the actuated one but added {} bodies",
+                    actuated.index, bodies.size()));
   }
-  const BodyDef& body = bodies[controlled.index];
+  const BodyDef& body = bodies[actuated.index];
   if (body.type != BodyType::dynamic) {
-    throw InputError("the task's controlled body '" + body.name +
+    throw InputError("the task's actuated body '" + body.name +
                      "' is fixed: a wrench on it does nothing, so no policy can move it; "
                      "make it BodyType::dynamic");
   }
@@ -57,22 +58,48 @@ void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
       if (bodies[i].name == bodies[j].name) {
         throw InputError(fmt::format(
             "the task adds two bodies called '{}' (#{} and #{}): body names must be unique in "
-            "a world (messages and MuJoCo's model name bodies by them)",
+            "a world (tracked_bodies(), messages and MuJoCo's model name bodies by them)",
             bodies[i].name, j, i));
       }
     }
   }
-  const State defined = make_state(body.pose, body.velocity);
-  if ((defined - episode.initial_state).cwiseAbs().maxCoeff() > 1e-12 ||
-      !episode.initial_state.allFinite()) {
+  std::vector<BodyId> recorded{actuated};
+  for (const std::string& name : task.tracked_bodies()) {
+    const auto found = std::find_if(bodies.begin(), bodies.end(),
+                                    [&](const BodyDef& d) { return d.name == name; });
+    if (found == bodies.end()) {
+      throw InputError("the task's tracked_bodies() names '" + name +
+                       "', which build() does not add");
+    }
+    const BodyId id{static_cast<std::uint32_t>(found - bodies.begin())};
+    if (found->type != BodyType::dynamic) {
+      throw InputError("the task's tracked body '" + name +
+                       "' is fixed: its state never changes, so there is nothing to record");
+    }
+    if (std::find(recorded.begin(), recorded.end(), id) != recorded.end()) {
+      throw InputError("the task's tracked_bodies() names '" + name + "' twice" +
+                       (id == actuated ? " (the actuated body is always recorded first)" : ""));
+    }
+    recorded.push_back(id);
+  }
+  std::vector<State> defined;
+  for (BodyId id : recorded) {
+    const BodyDef& d = bodies[id.index];
+    defined.push_back(make_state(d.pose, d.velocity));
+  }
+  const State observed = task.observe(defined);
+  if ((observed - episode.initial_state).cwiseAbs().maxCoeff() > 1e-12 ||
+      !episode.initial_state.allFinite() || !observed.allFinite()) {
     throw InputError("the task's EpisodeSpec::initial_state " +
-                     describe_state(episode.initial_state) + " differs from its controlled body '" +
-                     body.name + "' as defined " + describe_state(defined) +
-                     ": rollouts start from the body, while policies (the DMP) read "
-                     "initial_state; set initial_state to the body's pose and velocity");
+                     describe_state(episode.initial_state) +
+                     " differs from the observation of its bodies as defined " +
+                     describe_state(observed) + " (actuated body '" + body.name +
+                     "'): rollouts start from the bodies, while policies (the DMP) read "
+                     "initial_state; set initial_state to observe() of the bodies' defined "
+                     "poses and velocities");
   }
   // start and goal: a state outside the divergence box ends every rollout that meets it
-  const auto require_in_bounds = [&](const char* what, const State& state, const char* why) {
+  const auto require_in_bounds = [&](const std::string& what, const State& state, const char* why) {
     if (state_in_bounds(state, episode)) return;
     throw InputError(fmt::format(
         "the task's {} {} lies outside its divergence bounds (position_bound {:g}, angle_bound "
@@ -80,10 +107,25 @@ void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
         what, describe_state(state), episode.position_bound, episode.angle_bound,
         episode.speed_bound, why));
   };
+  for (std::size_t i = 0; i < recorded.size(); ++i) {
+    require_in_bounds("start of body '" + bodies[recorded[i].index].name + "'", defined[i],
+                      "every rollout would be flagged diverged at once");
+  }
   require_in_bounds("start", episode.initial_state,
                     "every rollout would be flagged diverged at once");
   require_in_bounds("goal", episode.goal, "a rollout that reached it would be flagged diverged");
   check_start_overlaps(bodies);
+  return recorded;
+}
+
+std::vector<std::string> recorded_body_names(const Task& task) {
+  SceneRecorder scene;
+  const BodyId actuated = task.build(scene);
+  std::vector<std::string> names;
+  for (BodyId id : check_task_scene(task, scene.bodies, actuated)) {
+    names.push_back(scene.bodies[id.index].name);
+  }
+  return names;
 }
 
 bool state_in_bounds(const State& s, const EpisodeSpec& e) {
@@ -108,13 +150,14 @@ RolloutRunner::RolloutRunner(std::unique_ptr<World> world, const Task& task, int
   if (world_->body_count() != 0) throw RunError("RolloutRunner needs an empty world");
   world_->set_gravity(task_.episode().gravity);
   SceneRecorder scene;  // the scene checked before any engine sees it
-  const BodyId recorded = task_.build(scene);
-  check_task_scene(scene.bodies, recorded, task_.episode());
-  mass_ = scene.bodies[recorded.index].mass;
+  const BodyId actuated = task_.build(scene);
+  recorded_ = check_task_scene(task_, scene.bodies, actuated);
+  scratch_.resize(recorded_.size());
+  mass_ = scene.bodies[actuated.index].mass;
   body_ = task_.build(*world_);
-  if (!(body_ == recorded)) {
+  if (!(body_ == actuated) || world_->body_count() != scene.bodies.size()) {
     throw InputError(
-        "the task's build() returned another controlled body on a second call: it "
+        "the task's build() returned another actuated body or scene on a second call: it "
         "must build the same scene every time");
   }
 }
@@ -146,7 +189,10 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
   const auto horizon = static_cast<std::size_t>(ep.horizon);
   const int width = policy.record_width();
   // size once; a second run of the same shape reuses every buffer
+  const auto recorded = static_cast<std::size_t>(recorded_.size());
   out.states.resize(horizon + 1);
+  out.bodies.resize((horizon + 1) * recorded);
+  out.body_count = static_cast<int>(recorded);
   out.actions.resize(horizon);
   out.contacts.resize(horizon);
   out.records.resize(horizon * static_cast<std::size_t>(width));
@@ -175,8 +221,22 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
   bool waiting = std::any_of(disturbances_.begin(), disturbances_.end(),
                              [](const Disturbance& d) { return d.at_first_contact; });
 
-  State s = make_state(world_->pose(body_), world_->velocity(body_));
-  out.states[0] = s;
+  // the recorded states of instant t into out.bodies, and their observation; false if
+  // any of them (or the observation) left the divergence box
+  const auto observe = [&](std::size_t t, State& observation) {
+    bool in_bounds = true;
+    for (std::size_t i = 0; i < recorded; ++i) {
+      const BodyId id = recorded_[i];
+      scratch_[i] = make_state(world_->pose(id), world_->velocity(id));
+      out.bodies[t * recorded + i] = scratch_[i];
+      in_bounds = in_bounds && state_in_bounds(scratch_[i], ep);
+    }
+    observation = task_.observe(scratch_);
+    out.states[t] = observation;
+    return in_bounds && state_in_bounds(observation, ep);
+  };
+  State s;
+  observe(0, s);
   for (int t = 0; t < ep.horizon; ++t) {
     const auto ti = static_cast<std::size_t>(t);
     double* record =
@@ -207,12 +267,11 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
         }
       }
     }
-    s = make_state(world_->pose(body_), world_->velocity(body_));
-    out.states[ti + 1] = s;
+    const bool in_bounds = observe(ti + 1, s);
     out.contacts[ti] = world_->contact_summary();
 
     out.steps = t + 1;
-    if (!a.allFinite() || !state_in_bounds(s, ep)) {
+    if (!a.allFinite() || !in_bounds) {
       out.diverged = true;
       out.diverged_at = t;
       break;

@@ -49,10 +49,6 @@ std::unique_ptr<World> BackendEntry::create(const ParamSet& values) const {
   return make(values);
 }
 
-double Task::pose_distance(const State& s) const {
-  return (s.head<3>() - episode().goal.head<3>()).norm();
-}
-
 double box_overlap(const BodyDef& a, const BodyDef& b) {
   const double dx = b.pose.x - a.pose.x, dy = b.pose.y - a.pose.y;
   double least = std::numeric_limits<double>::infinity();

@@ -18,7 +18,9 @@ class Slide final : public peglab::Task {
     box.shape = peglab::BoxShape{0.2, 0.2};
     return world.add_body(box);
   }
-  bool success(const peglab::State& s) const override { return pose_distance(s) < 0.05; }
+  bool success(const peglab::Trajectory& rollout) const override {
+    return pose_distance(rollout.final_state()) < 0.05;
+  }
 
  private:
   peglab::EpisodeSpec episode_;

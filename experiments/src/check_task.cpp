@@ -12,12 +12,15 @@
 namespace peglab {
 namespace {
 
-// Bit for bit: states, actions and contacts of every step
+// Bit for bit: observations, recorded bodies, actions and contacts of every step
 bool identical(const Trajectory& a, const Trajectory& b) {
-  if (a.steps != b.steps || a.diverged != b.diverged) return false;
+  if (a.steps != b.steps || a.diverged != b.diverged || a.body_count != b.body_count) return false;
   for (int t = 0; t <= a.steps; ++t) {
     const auto ti = static_cast<std::size_t>(t);
     if (a.states[ti] != b.states[ti]) return false;
+    for (int i = 0; i < a.body_count; ++i) {
+      if (a.body(t, i) != b.body(t, i)) return false;
+    }
     if (t == a.steps) break;
     if (a.actions[ti] != b.actions[ti] || a.contacts[ti].count != b.contacts[ti].count ||
         a.contacts[ti].max_penetration != b.contacts[ti].max_penetration) {
@@ -79,13 +82,17 @@ int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
   const EpisodeSpec& ep = task->episode();
   SceneRecorder scene;
   try {
-    const BodyId controlled = task->build(scene);
-    check_task_scene(scene.bodies, controlled, ep);
-    report(
-        fmt::format("scene: {} body(ies), controlled '{}', {} control steps of {} s x {} substeps",
-                    scene.bodies.size(), scene.bodies[controlled.index].name, ep.horizon,
-                    ep.control_period, ep.substeps),
-        "");
+    const BodyId actuated = task->build(scene);
+    const std::vector<BodyId> recorded = check_task_scene(*task, scene.bodies, actuated);
+    std::string tracked;
+    for (std::size_t i = 1; i < recorded.size(); ++i) {
+      tracked += (i > 1 ? ", '" : ", tracked '") + scene.bodies[recorded[i].index].name + "'";
+    }
+    report(fmt::format("scene: {} body(ies), actuated '{}'{}, {} control steps of {} s x {} "
+                       "substeps",
+                       scene.bodies.size(), scene.bodies[actuated.index].name, tracked, ep.horizon,
+                       ep.control_period, ep.substeps),
+           "");
   } catch (const std::exception& e) {
     report("scene", e.what());
     return 1;
@@ -112,8 +119,19 @@ int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
                          "contacts, success {})",
                          b->name,
                          std::hypot(end[0] - ep.initial_state[0], end[1] - ep.initial_state[1]),
-                         max_contacts, problem.empty() && task->success(end)),
+                         max_contacts, problem.empty() && task->success(first)),
              problem);
+      if (problem.empty()) {  // the cost a learner would see: declared terms must be sound
+        try {
+          const double cost = reported_cost(*task, first);
+          report(fmt::format("{}: cost {:.6g} ({})", b->name, cost,
+                             task->state_cost(first, 0) ? "the task's declared state cost"
+                                                        : "the seed's eq. 2-3"),
+                 "");
+        } catch (const std::exception& e) {
+          report(b->name + ": the task's state cost", e.what());
+        }
+      }
       run_once(runner, again);
       report(
           b->name + ": rerun on the same world (after reset) bit-identical",

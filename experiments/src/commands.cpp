@@ -36,7 +36,20 @@ constexpr const char* kSetHelp =
 constexpr const char* kTrajectoryColumns =
     "step,time,x,y,theta,vx,vy,omega,fx,fy,torque,contacts,max_penetration";
 
-// One row per control step; prefix (e.g. "box2d,") starts every row when not empty.
+// The columns of each recorded body (<name>_x .. <name>_omega) after the observation's,
+// written only for a task that records more than its actuated body
+std::string body_columns(const std::vector<std::string>& recorded) {
+  std::string columns;
+  if (recorded.size() < 2) return columns;
+  for (const std::string& name : recorded) {
+    for (const char* q : {"x", "y", "theta", "vx", "vy", "omega"}) columns += "," + name + "_" + q;
+  }
+  return columns;
+}
+
+// One row per control step; prefix (e.g. "box2d,") starts every row when not empty. The
+// state columns are the observation (the actuated body's state unless the task says
+// otherwise), then, for a task with tracked bodies, every recorded body's state.
 void write_trajectory_rows(std::FILE* f, const std::string& prefix, const Trajectory& tr,
                            const EpisodeSpec& ep) {
   for (int t = 0; t < tr.steps; ++t) {
@@ -46,6 +59,12 @@ void write_trajectory_rows(std::FILE* f, const std::string& prefix, const Trajec
     fmt::print(f, "{}{},{},{},{},{},{},{},{},{},{},{},{},{}", prefix, t, t * ep.control_period,
                s[0], s[1], s[2], s[3], s[4], s[5], a[0], a[1], a[2], tr.contacts[ti].count,
                tr.contacts[ti].max_penetration);
+    if (tr.body_count > 1) {
+      for (int i = 0; i < tr.body_count; ++i) {
+        const State& b = tr.body(t, i);
+        fmt::print(f, ",{},{},{},{},{},{}", b[0], b[1], b[2], b[3], b[4], b[5]);
+      }
+    }
     const double* r = tr.record(t);
     for (int k = 0; k < tr.record_width; ++k) fmt::print(f, ",{}", r[k]);
     fmt::print(f, "\n");
@@ -98,8 +117,9 @@ void close_written(std::FILE* f, const std::string& path) {
   if (std::fclose(f) != 0) throw RunError("cannot write '" + path + "'");
 }
 
-std::string header_with(const std::string& first, const std::vector<std::string>& fields) {
-  std::string header = first + kTrajectoryColumns;
+std::string header_with(const std::string& first, const std::vector<std::string>& recorded,
+                        const std::vector<std::string>& fields) {
+  std::string header = first + kTrajectoryColumns + body_columns(recorded);
   for (const std::string& field : fields) header += "," + field;
   return header;
 }
@@ -113,6 +133,7 @@ struct EpisodeOutcome {
   double seconds_per_physics_step = 0.0;  // fastest of the repeats
   double step_travel = 0.0;               // [m] largest distance covered in one physics step
   std::vector<std::string> record_fields;
+  std::vector<std::string> recorded_bodies;  // names: the actuated body, then the tracked
 
   /// The rule for an outcome the physics step cannot be trusted with: somewhere the
   /// controlled body covers more than the task's clearance in one physics step, so which
@@ -145,17 +166,20 @@ EpisodeOutcome run_episode(const Task& task, const PolicyEntry& policy_entry,
   }
   const Trajectory& tr = out.trajectory;
   out.seconds_per_physics_step = best;
-  out.success = !tr.diverged && task.success(tr.final_state());
-  out.cost = squared_distance_cost(tr, ep.goal);
+  out.success = !tr.diverged && task.success(tr);
+  out.cost = reported_cost(task, tr);
   for (int t = 0; t < tr.steps; ++t) {
     const ContactSummary& c = tr.contacts[static_cast<std::size_t>(t)];
     out.max_contacts = std::max(out.max_contacts, c.count);
     out.max_penetration = std::max(out.max_penetration, c.max_penetration);
   }
   for (int t = 0; t <= tr.steps; ++t) {  // speeds at the control steps x the physics step
-    const State& st = tr.states[static_cast<std::size_t>(t)];
-    out.step_travel = std::max(out.step_travel, std::hypot(st[3], st[4]) * ep.physics_dt());
+    for (int i = 0; i < tr.body_count; ++i) {
+      const State& st = tr.body(t, i);
+      out.step_travel = std::max(out.step_travel, std::hypot(st[3], st[4]) * ep.physics_dt());
+    }
   }
+  out.recorded_bodies = recorded_body_names(task);
   return out;
 }
 
@@ -180,9 +204,21 @@ int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
   fmt::print("task {} on {} with policy {}: {} control steps of {} s, {} substeps each\n",
              task_entry.name, backend_entry.name, policy_entry.name, tr.steps, ep.control_period,
              ep.substeps);
-  fmt::print("final pose: x {:.4f} m, y {:.4f} m, theta {:.4f} rad\n", s[0], s[1], s[2]);
+  fmt::print("final {}: x {:.4f} m, y {:.4f} m, theta {:.4f} rad\n",
+             tr.body_count > 1 ? "observation" : "pose", s[0], s[1], s[2]);
   fmt::print("goal distance: {:.4f}\n", task->pose_distance(s));
-  fmt::print("cost (seed eq. 3, sum_t ||s_t - g||^2): {:.6g}\n", o.cost);
+  fmt::print("{}: {:.6g}\n",
+             task->state_cost(tr, 0) ? "cost (the task's state cost, summed over the steps)"
+                                     : "cost (seed eq. 3, sum_t ||s_t - g||^2)",
+             o.cost);
+  if (tr.body_count > 1) {
+    for (int i = 0; i < tr.body_count; ++i) {
+      const State& b = tr.body(tr.steps, i);
+      fmt::print("final pose of {} '{}': x {:.4f} m, y {:.4f} m, theta {:.4f} rad\n",
+                 i == 0 ? "the actuated body" : "tracked body", o.recorded_bodies[i], b[0], b[1],
+                 b[2]);
+    }
+  }
   fmt::print("contacts: at most {} points, deepest penetration {:.4g} m\n", o.max_contacts,
              o.max_penetration);
   fmt::print("wall time: {:.3f} us per physics step\n", o.seconds_per_physics_step * 1e6);
@@ -198,7 +234,7 @@ int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
   }
   fmt::print("success: {}\n", o.success);
   if (out != nullptr) {
-    fmt::print(out, "{}\n", header_with("", o.record_fields));
+    fmt::print(out, "{}\n", header_with("", o.recorded_bodies, o.record_fields));
     write_trajectory_rows(out, "", tr, ep);
     close_written(out, args.out);
     fmt::print("trajectory: {}\n", args.out);
@@ -256,7 +292,9 @@ int run_compare(const Catalog& catalog, const CompareArgs& args) {
       "more than the task's clearance in one physics step (check with `peglab refine`)\n",
       args.repeats, backends.front()->name);
   if (out != nullptr) {
-    fmt::print(out, "{}\n", header_with("backend,", outcomes.front().record_fields));
+    fmt::print(
+        out, "{}\n",
+        header_with("backend,", outcomes.front().recorded_bodies, outcomes.front().record_fields));
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       write_trajectory_rows(out, backends[i]->name + ",", outcomes[i].trajectory, ep);
     }

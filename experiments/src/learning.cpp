@@ -327,18 +327,20 @@ RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey
     DmpPolicy policy(c);
     set_dmp_parameters(policy, problem_.dofs, theta);
     runner_.run(policy, rng, trajectory_);
-    return dmp_sample(policy, trajectory_, goal, problem_.cost);
+    return dmp_sample(policy, trajectory_, goal, problem_.cost,
+                      declared_state_costs(*problem_.task, trajectory_));
   }
   LinearGaussianConfig c = problem_.linear;
   if (noise_free) c.variance.setZero();
   LinearGaussianPolicy policy(c);
   policy.set_parameters(theta);
   runner_.run(policy, rng, trajectory_);
-  return linear_gaussian_sample(policy, trajectory_, goal);
+  return linear_gaussian_sample(policy, trajectory_, goal,
+                                declared_state_costs(*problem_.task, trajectory_));
 }
 
 bool ProblemRollouts::succeeded() const {
-  return !trajectory_.diverged && problem_.task->success(trajectory_.final_state());
+  return !trajectory_.diverged && problem_.task->success(trajectory_);
 }
 
 LearningResult run_learning(const LearningProblem& problem,

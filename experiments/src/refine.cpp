@@ -434,7 +434,7 @@ int run_refine(const Catalog& catalog, const RefineArgs& args) {
     RandomStream rng(StreamKey{args.seed, 0, 0, 0});
     StudyEpisode e;
     runner.run(*policy, rng, e.trajectory);
-    e.success = !e.trajectory.diverged && task->success(e.trajectory.final_state());
+    e.success = !e.trajectory.diverged && task->success(e.trajectory);
     return e;
   };
   const RefinementStudy study =

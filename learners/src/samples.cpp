@@ -103,21 +103,31 @@ RolloutSample dmp_exploration_sample(const DmpPolicy& policy, const Trajectory& 
 }
 
 RolloutSample dmp_sample(const DmpPolicy& policy, const Trajectory& trajectory, const State& goal,
-                         const DmpCostSpec& spec) {
+                         const DmpCostSpec& spec,
+                         const std::optional<Eigen::VectorXd>& task_costs) {
   RolloutSample out = dmp_exploration_sample(policy, trajectory, spec.learned);
-  const Eigen::VectorXd q =
-      dof_distance_costs(trajectory, goal, spec.cost_dofs, spec.state_cost);  // s_0..s_T
   const int steps = trajectory.steps;
+  if (task_costs && task_costs->size() != steps + 1) {
+    throw RunError("dmp_sample: " + std::to_string(task_costs->size()) +
+                   " task state costs for a rollout of " + std::to_string(steps) + " steps");
+  }
+  const Eigen::VectorXd q = task_costs ? Eigen::VectorXd(spec.state_cost * *task_costs)
+                                       : dof_distance_costs(trajectory, goal, spec.cost_dofs,
+                                                            spec.state_cost);  // s_0..s_T
   const Eigen::VectorXd theta = dmp_parameters(policy, spec.learned);
   const double control =
       policy.config().exploration == Exploration::parameter
           ? parameter_exploration_control_cost(theta, out.noise, spec.control_cost)  // eq. 11
           : action_exploration_control_cost(theta, spec.control_cost, steps);        // eq. 16
   out.step_costs = q.tail(steps);  // q of s_1..s_T
-  const State& final_state = trajectory.final_state();
   double final_distance = 0.0;
-  for (Dof d : spec.cost_dofs) {
-    final_distance += std::abs(final_state[static_cast<int>(d)] - goal[static_cast<int>(d)]);
+  if (task_costs) {
+    final_distance = (*task_costs)[steps];
+  } else {
+    const State& final_state = trajectory.final_state();
+    for (Dof d : spec.cost_dofs) {
+      final_distance += std::abs(final_state[static_cast<int>(d)] - goal[static_cast<int>(d)]);
+    }
   }
   out.terminal_cost = spec.terminal_cost * final_distance;
   out.cost = q.sum() + control;
@@ -125,13 +135,14 @@ RolloutSample dmp_sample(const DmpPolicy& policy, const Trajectory& trajectory, 
 }
 
 RolloutSample linear_gaussian_sample(const LinearGaussianPolicy& policy,
-                                     const Trajectory& trajectory, const State& goal) {
+                                     const Trajectory& trajectory, const State& goal,
+                                     const std::optional<Eigen::VectorXd>& task_costs) {
   if (trajectory.record_width != LinearGaussianPolicy::kRecordWidth) {
     throw InputError("linear_gaussian: the trajectory's records are not this policy's (width " +
                      std::to_string(trajectory.record_width) + ")");
   }
   RolloutSample out;
-  out.cost = squared_distance_cost(trajectory, goal);  // eq. 2-3
+  out.cost = task_costs ? task_costs->sum() : squared_distance_cost(trajectory, goal);  // eq. 2-3
   out.diverged = trajectory.diverged;
   if ((policy.variance().array() > 0.0).all()) {
     out.score = policy.score(trajectory.records.data(), trajectory.steps);

@@ -335,7 +335,7 @@ PegRun run_peg(const PegInsertionTask& task, RolloutRunner& runner, double theta
   RandomStream rng(StreamKey{1, 0, 0, 0});
   PegRun out;
   runner.run(policy, rng, out.trajectory);
-  out.success = !out.trajectory.diverged && task.success(out.trajectory.final_state());
+  out.success = !out.trajectory.diverged && task.success(out.trajectory);
   return out;
 }
 

@@ -43,7 +43,7 @@ class FreeBox final : public Task {
     box.friction = 0.0;
     return world.add_body(box);
   }
-  bool success(const State&) const override { return false; }
+  bool success(const Trajectory&) const override { return false; }
 
  private:
   bool wall_;

@@ -177,7 +177,7 @@ TEST_CASE("the_peg_jam_converges_under_refinement_at_its_measured_order") {
     RandomStream rng(StreamKey{1, 0, 0, 0});
     StudyEpisode e;
     runner.run(pd, rng, e.trajectory);
-    e.success = !e.trajectory.diverged && task.success(e.trajectory.final_state());
+    e.success = !e.trajectory.diverged && task.success(e.trajectory);
     return e;
   };
   RefinementSettings s;

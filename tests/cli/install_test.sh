@@ -53,8 +53,10 @@ else
 fi
 # a project asking for another minor version is refused by the version file
 mkdir -p "$out/too_new"
-printf 'cmake_minimum_required(VERSION 3.22)\nproject(x LANGUAGES CXX)\nfind_package(peglab 0.3 CONFIG REQUIRED)\n' >"$out/too_new/CMakeLists.txt"
-configure too_new_build "$out/too_new" && fail "find_package(peglab 0.3) accepted peglab $(grep -o 'VERSION [0-9.]*' "$src/CMakeLists.txt" | head -1)"
+version=$(sed -n 's/^project(peglab VERSION \([0-9]*\)\.\([0-9]*\)\..*/\1 \2/p' "$src/CMakeLists.txt")
+next_minor="${version% *}.$((${version#* } + 1))"
+printf 'cmake_minimum_required(VERSION 3.22)\nproject(x LANGUAGES CXX)\nfind_package(peglab %s CONFIG REQUIRED)\n' "$next_minor" >"$out/too_new/CMakeLists.txt"
+configure too_new_build "$out/too_new" && fail "find_package(peglab $next_minor) accepted peglab ${version/ /.}"
 
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"

@@ -54,13 +54,32 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   expect_text "$out/stdout" "success: false" "$backend: 2 N does not overcome 2.9 N of friction"
 done
 
+# pusher_box, the task with several bodies: the pusher is actuated, the policy sees the box,
+# the CSV carries both bodies; a DMP learns it with CMA-ES on every engine (seeds 1-3
+# within 40 iterations; measured 12-22, examples/plugin/pusher_box.toml)
+expect_status 0 "check-task pusher_box" "$peglab" --plugin "$example" check-task pusher_box --policy pd --set policy.stiffness=30 --set policy.damping=20
+expect_text "$out/stdout" "actuated 'pusher', tracked 'box'" "check-task names the actuated and the tracked body"
+expect_text "$out/stdout" "check-task: ok" "pusher_box passes check-task"
+expect_status 0 "pusher_box rollout" "$peglab" --plugin "$example" rollout --task pusher_box --policy pd --out "$out/pusher.csv"
+expect_text "$out/pusher.csv" "max_penetration,pusher_x,pusher_y,pusher_theta,pusher_vx,pusher_vy,pusher_omega,box_x,box_y,box_theta,box_vx,box_vy,box_omega" "the CSV has a column block per recorded body"
+expect_text "$out/stdout" "cost (the task's state cost, summed over the steps)" "the rollout reports the task's own cost"
+for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on && !/not built/{print $1}'); do
+  for seed in 1 2 3; do
+    expect_status 0 "pusher_box learn on $backend, seed $seed" "$peglab" --plugin "$example" learn \
+      "$src/examples/plugin/pusher_box.toml" --backend "$backend" --seed "$seed" \
+      --set experiment.max_iterations=40 --out "$out/pusher_learn"
+    expect_text "$out/stdout" "task learned after" "$backend, seed $seed: CMA-ES learns pusher_box"
+  done
+done
+
 # check-task: the example task passes on every engine; planted mistakes fail (exit 1)
 expect_status 0 "check-task corner_box" "$peglab" --plugin "$example" check-task corner_box --policy constant_push
 expect_text "$out/stdout" "check-task: ok" "the example task passes check-task"
 extra="$bad/libpeglab_test_extra_plugin.so"
 expect_status 0 "check-task of a sound flawed_box" "$peglab" --plugin "$extra" check-task flawed_box
-for case in "1|the task's controlled body 'box' is fixed" \
-  "2|the task's EpisodeSpec::initial_state (0.5, 0, 0, 0, 0, 0) differs from its controlled body 'box' as defined (0, 0, 0, 0, 0, 0)" \
+for case in "1|the task's actuated body 'box' is fixed" \
+  "2|the task's EpisodeSpec::initial_state (0.5, 0, 0, 0, 0, 0) differs from the observation of its bodies as defined (0, 0, 0, 0, 0, 0) (actuated body 'box')" \
+  "5|the task's tracked_bodies() names 'crate', which build() does not add" \
   "3|the task adds two bodies called 'box' (#0 and #1)" \
   "4|the task's goal (1, 0, 0, 0, 0, 0) lies outside its divergence bounds (position_bound 0.5"; do
   mistake="${case%%|*}"
@@ -70,6 +89,11 @@ for case in "1|the task's controlled body 'box' is fixed" \
   expect_status 2 "rollout, mistake $mistake" "$peglab" --plugin "$extra" rollout --task flawed_box --set mistake="$mistake"
   expect_text "$out/stderr" "$message" "a rollout refuses mistake $mistake"
 done
+# a declared state cost that a learner would trust though it is negative
+expect_status 1 "check-task, mistake 6" "$peglab" --plugin "$extra" check-task flawed_box --set mistake=6
+expect_text "$out/stdout" "FAIL  mujoco: the task's state cost: the task's state cost at step 50 is -1: it must be finite and >= 0" "check-task names mistake 6"
+expect_status 1 "rollout, mistake 6" "$peglab" --plugin "$extra" rollout --task flawed_box --set mistake=6
+expect_text "$out/stderr" "the task's state cost at step 50 is -1" "a rollout refuses mistake 6"
 expect_status 1 "check-task with a policy that is not reproducible" "$peglab" --plugin "$extra" check-task flawed_box --policy restless
 expect_text "$out/stdout" "FAIL  box2d: rerun on the same world (after reset) bit-identical: the rerun differs" "a rerun that differs is caught"
 expect_status 2 "check-task of an unknown task" "$peglab" check-task no_such_task

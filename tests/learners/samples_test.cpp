@@ -193,6 +193,38 @@ TEST_CASE("dmp_sample_costs_eq16_and_eq11") {
   }
 }
 
+TEST_CASE("a_tasks_declared_state_costs_replace_the_seeds_state_terms_only") {
+  const EpisodeSpec e = test::peg_like_episode(3);
+  DmpConfig c;
+  c.weights = {std::vector<double>{0.0}, std::vector<double>{2.0}, std::vector<double>{0.0}};
+  c.exploration = Exploration::action;
+  c.variance = 0.25;
+  DmpPolicy policy(c);
+  const Trajectory tr = test::fake_rollout(policy, e, StreamKey{8, 0, 0, 0});
+  DmpCostSpec spec;
+  spec.learned = {Dof::y};
+  spec.state_cost = 10.0;
+  spec.control_cost = 0.5;
+  spec.terminal_cost = 2.0;
+  Eigen::VectorXd declared(4);
+  declared << 1.0, 3.0, 5.0, 7.0;  // c_0..c_3, unlike any function of the states
+  const RolloutSample seed_form = dmp_sample(policy, tr, e.goal, spec);
+  const RolloutSample s = dmp_sample(policy, tr, e.goal, spec, declared);
+  CHECK(s.cost == doctest::Approx(10.0 * 16.0 + 3 * 0.5 * 4.0));  // Q sum c_t + eq. 16
+  CHECK(s.step_costs.isApprox(Eigen::Vector3d(30.0, 50.0, 70.0)));
+  CHECK(s.terminal_cost == doctest::Approx(2.0 * 7.0));
+  CHECK(s.score == seed_form.score);  // exploration fields are untouched
+  CHECK(s.basis == seed_form.basis);
+  CHECK_THROWS_AS(dmp_sample(policy, tr, e.goal, spec, Eigen::VectorXd(declared.head(3))),
+                  RunError);
+
+  LinearGaussianConfig lc;
+  LinearGaussianPolicy linear(lc);
+  const Trajectory lt = test::fake_rollout(linear, e, StreamKey{9, 0, 0, 0});
+  CHECK(linear_gaussian_sample(linear, lt, e.goal, declared).cost == 16.0);
+  CHECK(linear_gaussian_sample(linear, lt, e.goal).cost == squared_distance_cost(lt, e.goal));
+}
+
 TEST_CASE("samples_carry_the_divergence_flag") {
   DmpPolicy policy(two_basis_config(Exploration::action));
   const EpisodeSpec e = test::peg_like_episode(5);

@@ -3,7 +3,9 @@
 //   (tests/cli/plugin_test.sh: resume refuses such a change);
 // - the task "flawed_box" (parameter mistake): 0 a sound box to push; 1 its controlled body
 //   fixed; 2 initial_state unlike the body's pose; 3 two bodies of one name; 4 a goal
-//   outside the divergence bounds. check-task and RolloutRunner must refuse 1-4;
+//   outside the divergence bounds; 5 a tracked body it does not add; 6 a declared state
+//   cost that turns negative at the last step. check-task and RolloutRunner must refuse
+//   1-5, check-task and every cost 6;
 // - the policy "restless": pushes harder in every episode it runs (a hidden counter), so
 //   check-task's reruns must differ.
 #include "peglab/plugin/plugin.hpp"
@@ -51,7 +53,17 @@ class FlawedBox final : public peglab::Task {
     }
     return world.add_body(box);
   }
-  bool success(const peglab::State& s) const override { return pose_distance(s) < 0.05; }
+  bool success(const peglab::Trajectory& rollout) const override {
+    return pose_distance(rollout.final_state()) < 0.05;
+  }
+  std::vector<std::string> tracked_bodies() const override {
+    if (mistake_ == 5) return {"crate"};
+    return {};
+  }
+  std::optional<double> state_cost(const peglab::Trajectory& rollout, int t) const override {
+    if (mistake_ != 6) return std::nullopt;
+    return t == rollout.steps ? -1.0 : pose_distance(rollout.states[static_cast<std::size_t>(t)]);
+  }
 
  private:
   peglab::EpisodeSpec episode_;
@@ -80,7 +92,7 @@ PEGLAB_PLUGIN(catalog) {
   peglab::TaskEntry flawed;
   flawed.name = "flawed_box";
   flawed.description = "a box with a planted mistake (test plugin)";
-  flawed.params = {peglab::integer_param("mistake", 0, 0, 4, "which mistake (0: none)")};
+  flawed.params = {peglab::integer_param("mistake", 0, 0, 6, "which mistake (0: none)")};
   flawed.make = [](const peglab::ParamSet& p) -> std::unique_ptr<peglab::Task> {
     return std::make_unique<FlawedBox>(static_cast<int>(p.integer("mistake")));
   };

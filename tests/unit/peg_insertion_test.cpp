@@ -28,18 +28,18 @@ TEST_CASE("peg_task_rejects_a_peg_wider_than_the_slot") {
 TEST_CASE("peg_task_success_needs_the_goal_pose_and_the_lower_end_in_the_slot") {
   const PegInsertionTask task{PegInsertionConfig{}};
   State at_goal = task.episode().goal;
-  CHECK(task.success(at_goal));
+  CHECK(task.success_at(at_goal));
   CHECK(task.lower_end(at_goal).y == doctest::Approx(-11.0));
   State near_goal = at_goal;
   near_goal[1] += 0.4;
-  CHECK(task.success(near_goal));
+  CHECK(task.success_at(near_goal));
   State too_far = at_goal;
   too_far[1] += 0.6;
-  CHECK_FALSE(task.success(too_far));
+  CHECK_FALSE(task.success_at(too_far));
   // flat across the mouth: close in y but the end is not inside
   State flat = at_goal;
   flat[1] = -7.5;
   flat[2] = 0.0;
-  CHECK_FALSE(task.success(flat));
+  CHECK_FALSE(task.success_at(flat));
 }
 }  // namespace peglab

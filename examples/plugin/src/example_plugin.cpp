@@ -2,6 +2,8 @@
 //
 //   corner_box     a box on a floor, pushed into the corner a wall makes with it (gravity
 //                  in the plane, friction: the contact decides the outcome)
+//   pusher_box     a pusher pushes a box to a goal; policies see the box (pusher_box.cpp:
+//                  a task with several bodies, its own observation, cost and success)
 //   constant_push  a constant wrench, the simplest open-loop policy
 //   random_search  an elitist (1 + lambda) random search over theta: proposals
 //                  theta + sigma N(0, I), keep the best if it beats theta's own cost
@@ -10,6 +12,7 @@
 #include <limits>
 
 #include "peglab/plugin/plugin.hpp"
+#include "pusher_box.hpp"
 
 namespace {
 
@@ -57,7 +60,8 @@ class CornerBox final : public Task {
   }
 
   // in the corner: within 2 cm of the goal pose, at rest
-  bool success(const State& s) const override {
+  bool success(const Trajectory& rollout) const override {
+    const State& s = rollout.final_state();
     return pose_distance(s) < 0.02 && std::hypot(s[3], s[4]) < 0.05;
   }
 
@@ -159,6 +163,7 @@ PEGLAB_PLUGIN(catalog) {
     return std::make_unique<CornerBox>(p.real("wall_x"), p.real("friction"));
   };
   catalog.tasks.add(std::move(task));
+  catalog.tasks.add(peglab_example::pusher_box_task());
 
   PolicyEntry push;
   push.name = "constant_push";

@@ -90,7 +90,11 @@ bool PegInsertionTask::inside_slot(Vec2 p) const {
   return std::abs(p.x) < 0.5 * config_.slot_width && p.y < mouth_y();
 }
 
-bool PegInsertionTask::success(const State& s) const {
+bool PegInsertionTask::success(const Trajectory& rollout) const {
+  return success_at(rollout.final_state());
+}
+
+bool PegInsertionTask::success_at(const State& s) const {
   return pose_distance(s) < config_.success_distance && inside_slot(lower_end(s));
 }
 

@@ -15,7 +15,9 @@ BodyId PushBoxTask::build(World& world) const {
   return world.add_body(box);  // the controlled body
 }
 
-bool PushBoxTask::success(const State& s) const { return pose_distance(s) < 0.1; }
+bool PushBoxTask::success(const Trajectory& rollout) const {
+  return pose_distance(rollout.final_state()) < 0.1;
+}
 
 TaskEntry push_box_task() {
   TaskEntry e;

@@ -15,23 +15,8 @@
 
 namespace peglab {
 
-struct Trajectory {
-  std::vector<State> states;             ///< s_0 .. s_steps (steps + 1 entries)
-  std::vector<Action> actions;           ///< a_0 .. a_{steps-1}
-  std::vector<double> records;           ///< steps x record_width, row-major
-  std::vector<ContactSummary> contacts;  ///< after each control step
-  int record_width = 0;
-  int steps = 0;          ///< control steps actually run (< horizon if diverged)
-  bool diverged = false;  ///< the divergence guard stopped the rollout
-  int diverged_at = -1;   ///< control step after which the state was bad
-
-  const State& final_state() const { return states[static_cast<std::size_t>(steps)]; }
-  const double* record(int step) const {
-    return records.data() + static_cast<std::size_t>(step) * static_cast<std::size_t>(record_width);
-  }
-};
-
-/// Whether s is finite and inside the episode's divergence box.
+/// Whether s is finite and inside the episode's divergence box. A rollout is flagged when
+/// its observation or any recorded body's state leaves it.
 bool state_in_bounds(const State& s, const EpisodeSpec& episode);
 
 /// A dynamic body may overlap another at the start by at most this much [m] (touching,
@@ -40,13 +25,20 @@ inline constexpr double kStartOverlapTolerance = 1e-6;
 
 /// The facts of a task's scene that every run relies on, checked when a RolloutRunner is
 /// made (before any engine sees the scene), with an InputError naming the task's mistake:
-/// `controlled` is one of `bodies` and dynamic (a fixed one would never move); body names
-/// are unique; `episode.initial_state` is the controlled body's defined pose and velocity
-/// (the rollout starts from the body, while policies such as the DMP read initial_state);
-/// start and goal lie inside the divergence bounds (else every rollout is flagged at
-/// once); no dynamic body overlaps another by more than kStartOverlapTolerance.
-void check_task_scene(const std::vector<BodyDef>& bodies, BodyId controlled,
-                      const EpisodeSpec& episode);
+/// `actuated` is one of `bodies` and dynamic (a fixed one would never move); body names
+/// are unique; each of task.tracked_bodies() names a dynamic body other than the actuated
+/// one, once; `episode.initial_state` is the observation of the bodies as defined (the
+/// rollout starts from the bodies, while policies such as the DMP read initial_state);
+/// every recorded body's start, the start observation and the goal lie inside the
+/// divergence bounds (else every rollout is flagged at once); no dynamic body overlaps
+/// another by more than kStartOverlapTolerance. Returns the recorded bodies: the actuated
+/// one, then the tracked ones in order.
+std::vector<BodyId> check_task_scene(const Task& task, const std::vector<BodyDef>& bodies,
+                                     BodyId actuated);
+
+/// The names of a task's recorded bodies (actuated first, then tracked), from its scene as
+/// checked by check_task_scene (InputError as there).
+std::vector<std::string> recorded_body_names(const Task& task);
 
 /// A world with a task's scene built into it, ready to run episodes.
 class RolloutRunner {
@@ -68,7 +60,10 @@ class RolloutRunner {
 
   World& world() { return *world_; }
   const Task& task() const { return task_; }
+  /// The body the policy's wrench acts on (Task::build's result).
   BodyId controlled_body() const { return body_; }
+  /// The recorded bodies: the actuated one, then Task::tracked_bodies() in order.
+  const std::vector<BodyId>& recorded_bodies() const { return recorded_; }
   /// Physics steps per control step in use.
   int substeps() const { return substeps_; }
   /// The physics step in use [s]: the control period over substeps().
@@ -78,6 +73,8 @@ class RolloutRunner {
   std::unique_ptr<World> world_;
   const Task& task_;
   BodyId body_{};
+  std::vector<BodyId> recorded_;
+  std::vector<State> scratch_;  // one instant of the recorded states
   int substeps_ = 1;
   double mass_ = 1.0;  // of the actuated body: an impulse dv is the force m dv / dt
   std::vector<Disturbance> disturbances_;
@@ -92,7 +89,7 @@ class RolloutRunner {
   Wrench disturbance_at(long long step) const;
 };
 
-/// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state.
+/// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state (observation).
 double squared_distance_cost(const Trajectory& trajectory, const State& goal);
 
 }  // namespace peglab

@@ -19,6 +19,7 @@
 // exist); noise is left empty unless the exploration is in parameter space.
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "peglab/core/rollout.hpp"
@@ -59,12 +60,18 @@ struct DmpCostSpec {
 ///   step_costs: q_t of the state each step reaches, s_1..s_T (s_0 is the same in every
 ///     rollout, so it changes no PI^2 weight, and s_T, the one that matters, is counted);
 ///   terminal_cost: spec.terminal_cost * sum_{d in cost_dofs} |s_{T,d} - g_d|.
+/// With a task's declared state costs (task_costs = declared_state_costs(task, trajectory):
+/// c_0..c_T) these replace sum_{d in cost_dofs} |s_{t,d} - g_d|: q_t = Q c_t and the
+/// terminal term is terminal_cost c_T; the control term is unchanged.
 RolloutSample dmp_sample(const DmpPolicy& policy, const Trajectory& trajectory, const State& goal,
-                         const DmpCostSpec& spec);
+                         const DmpCostSpec& spec,
+                         const std::optional<Eigen::VectorXd>& task_costs = std::nullopt);
 
-/// A LinearGaussianPolicy trajectory's sample: cost eq. 2-3 (squared_distance_cost),
-/// score LinearGaussianPolicy::score (empty if a variance is 0), diverged.
-RolloutSample linear_gaussian_sample(const LinearGaussianPolicy& policy,
-                                     const Trajectory& trajectory, const State& goal);
+/// A LinearGaussianPolicy trajectory's sample: cost eq. 2-3 (squared_distance_cost), or
+/// the sum of the task's declared state costs when given; score
+/// LinearGaussianPolicy::score (empty if a variance is 0), diverged.
+RolloutSample linear_gaussian_sample(
+    const LinearGaussianPolicy& policy, const Trajectory& trajectory, const State& goal,
+    const std::optional<Eigen::VectorXd>& task_costs = std::nullopt);
 
 }  // namespace peglab

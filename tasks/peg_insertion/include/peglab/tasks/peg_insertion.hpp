@@ -43,8 +43,10 @@ class PegInsertionTask final : public Task {
   explicit PegInsertionTask(const PegInsertionConfig& config);
   const EpisodeSpec& episode() const override { return episode_; }
   BodyId build(World& world) const override;
+  /// success_at(the final state).
+  bool success(const Trajectory& rollout) const override;
   /// pose_distance < success_distance and the peg's lower end inside the slot.
-  bool success(const State& final_state) const override;
+  bool success_at(const State& final_state) const;
 
   const PegInsertionConfig& config() const { return config_; }
   /// The end of the peg's long axis with the smaller y, in world coordinates.

@@ -12,7 +12,7 @@ class PushBoxTask final : public Task {
   const EpisodeSpec& episode() const override { return episode_; }
   BodyId build(World& world) const override;
   /// The pose ends within 0.1 of the goal.
-  bool success(const State& final_state) const override;
+  bool success(const Trajectory& rollout) const override;
 
  private:
   EpisodeSpec episode_;
