@@ -420,8 +420,15 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     }
     require_unique(file, "robustness", "groups", spec.robustness_groups);
   }
+  // Fig. 1 draws one moving body (the actuated one) among the fixed ones, so by default the
+  // first group whose task tracks no other body; a named group tracking more is refused
+  const auto one_moving_body = [](const LearningGroup& g) {
+    return g.base.task->tracked_bodies().empty();
+  };
+  const auto first_drawable = std::find_if(spec.groups.begin(), spec.groups.end(), one_moving_body);
   spec.filmstrip_group = file.string("filmstrip", "group")
-                             .value_or(spec.groups.empty() ? "" : spec.groups.front().name);
+                             .value_or(first_drawable == spec.groups.end() ? ""
+                                                                           : first_drawable->name);
   if (auto frames = file.integer("filmstrip", "frames")) {
     if (*frames < 2 || *frames > 100) {
       throw InputError(file.where("filmstrip", "frames") + "'frames' must be in [2, 100]");
@@ -433,6 +440,13 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                    [&](const LearningGroup& g) { return g.name == spec.filmstrip_group; })) {
     throw InputError(file.where("filmstrip", "group") + "no [learning." + spec.filmstrip_group +
                      "] in this suite");
+  }
+  for (const LearningGroup& g : spec.groups) {
+    if (g.name == spec.filmstrip_group && !one_moving_body(g)) {
+      throw InputError(file.where("filmstrip", "group") + "[learning." + g.name + "]'s task '" +
+                       g.base.task_name + "' tracks bodies besides the actuated one; the "
+                       "filmstrip draws one moving body: name another group");
+    }
   }
   spec.inputs.emplace_back("the suite file '" + path + "'", file.canonical());
   spec.plugins = catalog.plugins;
@@ -717,8 +731,7 @@ Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const Learnin
     const double half_length = controlled_half_length(*problem.task);
     std::vector<double> travelled(static_cast<std::size_t>(tr.steps) + 1, 0.0);
     for (int t = 1; t <= tr.steps; ++t) {
-      const State d =
-          tr.states[static_cast<std::size_t>(t)] - tr.states[static_cast<std::size_t>(t - 1)];
+      const State d = tr.body(t, 0) - tr.body(t - 1, 0);
       travelled[static_cast<std::size_t>(t)] = travelled[static_cast<std::size_t>(t - 1)] +
                                                std::hypot(d[0], d[1]) +
                                                half_length * std::abs(d[2]);
@@ -735,7 +748,7 @@ Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const Learnin
       }
       if (step <= last_step) continue;
       last_step = step;
-      const State& s = tr.states[static_cast<std::size_t>(step)];
+      const State& s = tr.body(step, 0);  // the actuated body, the one Fig. 1 moves
       rows.rows.push_back({backend, learner, static_cast<long long>(seed),
                            static_cast<long long>(step), s[0], s[1], s[2],
                            static_cast<long long>(tr.diverged)});

@@ -170,6 +170,26 @@ expect_status 2 "resume with a plugin more" "$peglab" --plugin "$bad/libpeglab_t
   suite "$out/files/suite.toml" --out "$out/suite" --resume --python /bin/false
 expect_text "$out/stderr" "were made with the plugins $example (sha256 ${sha:0:12}); this run has" "resume names both plugin sets"
 
+# a suite learning the multi-body pusher_box: it runs and reports (no filmstrip by default:
+# Fig. 1 draws one moving body), and naming its group for the filmstrip is refused
+sed -e "s|^\[experiment\]|[experiment]\nplugins = [\"$rel\"]|" "$src/examples/plugin/pusher_box.toml" >"$out/files/pusher_box.toml"
+cat >"$out/files/pusher_suite.toml" <<SUITE
+[suite]
+description = "multi-body suite for tests"
+backends = ["box2d"]
+seeds = [1]
+
+[learning.push]
+experiment = "pusher_box.toml"
+learners = ["cmaes"]
+max_iterations = 25
+SUITE
+expect_status 0 "suite on pusher_box" "$peglab" suite "$out/files/pusher_suite.toml" --out "$out/pusher_suite" --python /bin/false
+expect_text "$out/pusher_suite/report.md" "pusher_box" "the report names the multi-body task"
+printf '\n[filmstrip]\ngroup = "push"\n' >>"$out/files/pusher_suite.toml"
+expect_status 2 "a filmstrip of a multi-body group" "$peglab" suite "$out/files/pusher_suite.toml" --out "$out/pusher_suite2" --python /bin/false
+expect_text "$out/stderr" "[learning.push]'s task 'pusher_box' tracks bodies besides the actuated one" "the filmstrip refusal names the group and task"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1

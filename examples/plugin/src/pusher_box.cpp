@@ -32,7 +32,7 @@ class PusherBox final : public Task {
       : friction_(friction), pusher_speed_cost_(pusher_speed_cost), final_cost_(final_cost) {
     episode_.gravity = {0.0, -9.81};
     episode_.horizon = 60;   // 6 s at 0.1 s
-    episode_.substeps = 32;  // as corner_box; see examples/plugin/README.md for the study
+    episode_.substeps = 32;  // as corner_box; examples/plugin/README.md has the refine study
     // initial_state is observe() of the bodies as defined (check_task_scene checks it)
     episode_.initial_state << box_start_x(), 0.0, 0.0, 0.0, 0.0, 0.0;
     episode_.goal << goal_x, 0.0, 0.0, 0.0, 0.0, 0.0;

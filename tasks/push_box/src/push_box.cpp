@@ -12,7 +12,7 @@ BodyId PushBoxTask::build(World& world) const {
   box.name = "box";
   box.shape = BoxShape{0.5, 0.5};  // half extents [m]
   box.mass = mass_;
-  return world.add_body(box);  // the controlled body
+  return world.add_body(box);  // the actuated body
 }
 
 bool PushBoxTask::success(const Trajectory& rollout) const {

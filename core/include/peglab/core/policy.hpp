@@ -1,7 +1,9 @@
 #pragma once
-// A policy maps (control step, state) to an action. A stochastic policy draws its noise
-// from the stream it is given and writes what learners need about each step into a
-// per-step record (its layout is the policy's own, documented by record_fields()).
+// A policy maps (control step, observation) to an action on the actuated body; the
+// observation is the task's (Task::observe), by default the actuated body's state. A
+// stochastic policy draws its noise from the stream it is given and writes what learners
+// need about each step into a per-step record (its layout is the policy's own, documented
+// by record_fields()).
 
 #include <functional>
 #include <memory>
@@ -21,7 +23,7 @@ class Policy {
   /// Called before the first act() of each episode (precompute time-only terms here,
   /// so act() stays cheap and allocation-free).
   virtual void begin_episode(const EpisodeSpec& episode) = 0;
-  /// The action for control step `step` (0-based) in state s. Writes record_width()
+  /// The action for control step `step` (0-based) at observation s. Writes record_width()
   /// numbers to record (which is null when record_width() is 0).
   virtual Action act(int step, const State& s, RandomStream& rng, double* record) = 0;
   /// Numbers written per step into the record.
