@@ -426,9 +426,9 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     return g.base.task->tracked_bodies().empty();
   };
   const auto first_drawable = std::find_if(spec.groups.begin(), spec.groups.end(), one_moving_body);
-  spec.filmstrip_group = file.string("filmstrip", "group")
-                             .value_or(first_drawable == spec.groups.end() ? ""
-                                                                           : first_drawable->name);
+  spec.filmstrip_group =
+      file.string("filmstrip", "group")
+          .value_or(first_drawable == spec.groups.end() ? "" : first_drawable->name);
   if (auto frames = file.integer("filmstrip", "frames")) {
     if (*frames < 2 || *frames > 100) {
       throw InputError(file.where("filmstrip", "frames") + "'frames' must be in [2, 100]");
@@ -444,7 +444,8 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   for (const LearningGroup& g : spec.groups) {
     if (g.name == spec.filmstrip_group && !one_moving_body(g)) {
       throw InputError(file.where("filmstrip", "group") + "[learning." + g.name + "]'s task '" +
-                       g.base.task_name + "' tracks bodies besides the actuated one; the "
+                       g.base.task_name +
+                       "' tracks bodies besides the actuated one; the "
                        "filmstrip draws one moving body: name another group");
     }
   }
