@@ -74,3 +74,14 @@ add_test(NAME cli_suite
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_test.sh $<TARGET_FILE:peglab>
           ${CMAKE_CURRENT_BINARY_DIR}/suite_out)
 add_subdirectory(bench)
+
+# The Python module (issue 14) with Debian's python3-pytest: the API against the CLI's
+# CSVs and learn records, bad arguments, a plugin task, and the Gymnasium contract.
+if(PEGLAB_PYTHON_BUILT)
+  add_test(NAME python_api
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_api PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PEGLAB_CLI=$<TARGET_FILE:peglab>;PEGLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};PEGLAB_EXAMPLE_PLUGIN=$<TARGET_FILE:peglab_example_plugin>;PEGLAB_PLUGIN_PATH=")
+else()
+  message(STATUS "peglab: python_api test skipped: the Python module is not built")
+endif()

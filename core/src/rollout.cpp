@@ -185,9 +185,22 @@ Wrench RolloutRunner::disturbance_at(long long step) const {
 }
 
 void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
+  const int width = policy.record_width();
+  start(out, width);
+  policy.begin_episode(task_.episode());
+  for (int t = 0; t < task_.episode().horizon; ++t) {
+    double* record = width > 0 ? out.records.data() + static_cast<std::size_t>(t) *
+                                                          static_cast<std::size_t>(width)
+                               : nullptr;
+    if (!advance(policy.act(t, out.states[static_cast<std::size_t>(t)], rng, record), out)) {
+      break;
+    }
+  }
+}
+
+void RolloutRunner::start(Trajectory& out, int record_width) {
   const EpisodeSpec& ep = task_.episode();
   const auto horizon = static_cast<std::size_t>(ep.horizon);
-  const int width = policy.record_width();
   // size once; a second run of the same shape reuses every buffer
   const auto recorded = static_cast<std::size_t>(recorded_.size());
   out.states.resize(horizon + 1);
@@ -195,20 +208,17 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
   out.body_count = static_cast<int>(recorded);
   out.actions.resize(horizon);
   out.contacts.resize(horizon);
-  out.records.resize(horizon * static_cast<std::size_t>(width));
-  out.record_width = width;
+  out.records.resize(horizon * static_cast<std::size_t>(std::max(record_width, 0)));
+  out.record_width = record_width;
   out.steps = 0;
   out.diverged = false;
   out.diverged_at = -1;
 
   world_->reset();
-  policy.begin_episode(ep);
   const double dt = physics_dt();
-
   // the disturbances' physics steps: an impulse is one step of m dv / dt; a pulse lasts
   // tau rounded to whole steps; a triggered one is placed when the first contact is seen
   scheduled_.clear();
-  const auto steps_of = [&](double seconds) { return std::llround(seconds / dt); };
   for (const Disturbance& d : disturbances_) {
     Scheduled sd;
     const double f = d.kind == DisturbanceKind::impulse ? mass_ * d.magnitude / dt : d.magnitude;
@@ -217,66 +227,74 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
     sd.start = d.at_first_contact ? -1 : steps_of(d.time);
     scheduled_.push_back(sd);
   }
-  const bool disturbed = !scheduled_.empty();
-  bool waiting = std::any_of(disturbances_.begin(), disturbances_.end(),
-                             [](const Disturbance& d) { return d.at_first_contact; });
+  waiting_for_contact_ = std::any_of(disturbances_.begin(), disturbances_.end(),
+                                     [](const Disturbance& d) { return d.at_first_contact; });
+  observe(0, out);
+  ended_ = false;
+}
 
-  // the recorded states of instant t into out.bodies, and their observation; false if
-  // any of them (or the observation) left the divergence box
-  const auto observe = [&](std::size_t t, State& observation) {
-    bool in_bounds = true;
-    for (std::size_t i = 0; i < recorded; ++i) {
-      const BodyId id = recorded_[i];
-      scratch_[i] = make_state(world_->pose(id), world_->velocity(id));
-      out.bodies[t * recorded + i] = scratch_[i];
-      in_bounds = in_bounds && state_in_bounds(scratch_[i], ep);
+long long RolloutRunner::steps_of(double seconds) const {
+  return std::llround(seconds / physics_dt());
+}
+
+bool RolloutRunner::observe(std::size_t t, Trajectory& out) {
+  const EpisodeSpec& ep = task_.episode();
+  const std::size_t recorded = recorded_.size();
+  bool in_bounds = true;
+  for (std::size_t i = 0; i < recorded; ++i) {
+    const BodyId id = recorded_[i];
+    scratch_[i] = make_state(world_->pose(id), world_->velocity(id));
+    out.bodies[t * recorded + i] = scratch_[i];
+    in_bounds = in_bounds && state_in_bounds(scratch_[i], ep);
+  }
+  out.states[t] = task_.observe(scratch_);
+  return in_bounds && state_in_bounds(out.states[t], ep);
+}
+
+bool RolloutRunner::advance(const Action& a, Trajectory& out) {
+  const EpisodeSpec& ep = task_.episode();
+  if (ended_ || out.steps >= ep.horizon || out.diverged) {
+    throw RunError("RolloutRunner::advance: the episode has ended; start() another");
+  }
+  const int t = out.steps;
+  const auto ti = static_cast<std::size_t>(t);
+  const double dt = physics_dt();
+  out.actions[ti] = a;
+  const Wrench w{a[0], a[1], a[2]};
+  if (scheduled_.empty()) {
+    for (int k = 0; k < substeps_; ++k) {
+      world_->apply_wrench(body_, w);  // a wrench lasts one physics step
+      world_->step(dt);
     }
-    observation = task_.observe(scratch_);
-    out.states[t] = observation;
-    return in_bounds && state_in_bounds(observation, ep);
-  };
-  State s;
-  observe(0, s);
-  for (int t = 0; t < ep.horizon; ++t) {
-    const auto ti = static_cast<std::size_t>(t);
-    double* record =
-        width > 0 ? out.records.data() + ti * static_cast<std::size_t>(width) : nullptr;
-    const Action a = policy.act(t, s, rng, record);
-    out.actions[ti] = a;
-    const Wrench w{a[0], a[1], a[2]};
-    if (!disturbed) {
-      for (int k = 0; k < substeps_; ++k) {
-        world_->apply_wrench(body_, w);  // a wrench lasts one physics step
-        world_->step(dt);
-      }
-    } else {
-      const long long first = static_cast<long long>(t) * substeps_;
-      for (int k = 0; k < substeps_; ++k) {
-        const Wrench push = disturbance_at(first + k);
-        world_->apply_wrench(body_, Wrench{w.fx + push.fx, w.fy + push.fy, w.torque});
-        world_->step(dt);
-        // the trigger, seen at physics-step resolution (an impact can end within one
-        // control step): from the next physics step on, plus each delay
-        if (waiting && world_->contact_summary().count > 0) {
-          waiting = false;
-          for (std::size_t i = 0; i < disturbances_.size(); ++i) {
-            if (disturbances_[i].at_first_contact) {
-              scheduled_[i].start = first + k + 1 + steps_of(disturbances_[i].time);
-            }
+  } else {
+    const long long first = static_cast<long long>(t) * substeps_;
+    for (int k = 0; k < substeps_; ++k) {
+      const Wrench push = disturbance_at(first + k);
+      world_->apply_wrench(body_, Wrench{w.fx + push.fx, w.fy + push.fy, w.torque});
+      world_->step(dt);
+      // the trigger, seen at physics-step resolution (an impact can end within one
+      // control step): from the next physics step on, plus each delay
+      if (waiting_for_contact_ && world_->contact_summary().count > 0) {
+        waiting_for_contact_ = false;
+        for (std::size_t i = 0; i < disturbances_.size(); ++i) {
+          if (disturbances_[i].at_first_contact) {
+            scheduled_[i].start = first + k + 1 + steps_of(disturbances_[i].time);
           }
         }
       }
     }
-    const bool in_bounds = observe(ti + 1, s);
-    out.contacts[ti] = world_->contact_summary();
-
-    out.steps = t + 1;
-    if (!a.allFinite() || !in_bounds) {
-      out.diverged = true;
-      out.diverged_at = t;
-      break;
-    }
   }
+  const bool in_bounds = observe(ti + 1, out);
+  out.contacts[ti] = world_->contact_summary();
+  out.steps = t + 1;
+  if (!a.allFinite() || !in_bounds) {
+    out.diverged = true;
+    out.diverged_at = t;
+    ended_ = true;
+    return false;
+  }
+  ended_ = out.steps == ep.horizon;
+  return !ended_;
 }
 
 double squared_distance_cost(const Trajectory& trajectory, const State& goal) {

@@ -32,6 +32,17 @@ ldd "$prefix/bin/peglab" >"$out/ldd" 2>&1
 grep -q "not found" "$out/ldd" && fail "the installed peglab lacks libraries: $(grep 'not found' "$out/ldd")"
 grep "libpeglab_core" "$out/ldd" | grep -qF "$prefix/" || fail "the installed peglab loads libpeglab_core from outside the prefix: $(grep libpeglab_core "$out/ldd")"
 
+# the Python package, when built: importable from the prefix by Debian's python3, its
+# module finding the prefix's libraries (not the build tree's)
+if [ -e "$build/python/peglab/__init__.py" ]; then
+  site="$prefix/lib/python3/dist-packages"
+  [ -e "$site/peglab/gym.py" ] || fail "the prefix lacks the Python package ($site/peglab)"
+  PYTHONPATH="$site" /usr/bin/python3 -c "import peglab, sys; r = peglab.rollout('push_box', backend=peglab.built_backends()[0]); sys.exit(0 if r['states'].shape == (201, 6) else 1)" \
+    >"$out/python.txt" 2>&1 || fail "the installed Python package does not run a rollout: $(cat "$out/python.txt")"
+  module=$(ls "$site"/peglab/_peglab*.so 2>/dev/null | head -1)
+  ldd "$module" | grep "libpeglab_core" | grep -qF "$prefix/" || fail "the installed Python module loads libpeglab_core from outside the prefix: $(ldd "$module" | grep libpeglab_core)"
+fi
+
 configure() {  # name source
   cmake -S "$2" -B "$out/$1" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
     -DCMAKE_BUILD_TYPE=Release >"$out/$1.log" 2>&1 && cmake --build "$out/$1" >>"$out/$1.log" 2>&1

@@ -50,8 +50,17 @@ class RolloutRunner {
   /// a rollout would exceed EpisodeSpec::kMaxPhysicsSteps.
   RolloutRunner(std::unique_ptr<World> world, const Task& task, int substeps = 0);
 
-  /// Runs one episode from the task's initial state into out (buffers reused).
+  /// Runs one episode from the task's initial state into out (buffers reused):
+  /// start(), then advance() with the policy's action at each control step.
   void run(Policy& policy, RandomStream& rng, Trajectory& out);
+
+  /// Step by step, for a caller that chooses the actions itself (the Python gym
+  /// environment): start() resets the world and records s_0 into out (records sized for
+  /// record_width numbers per step, which the caller fills); advance() holds action a for
+  /// one control step, records s_{t+1}, and returns whether the episode goes on (false
+  /// once it diverged or reached the horizon; advancing an ended episode is a RunError).
+  void start(Trajectory& out, int record_width = 0);
+  bool advance(const Action& a, Trajectory& out);
 
   /// Outside pushes on the actuated body in the following episodes (disturbance.hpp),
   /// added to the policy's wrench; none by default. InputError on a non-finite or negative
@@ -86,7 +95,13 @@ class RolloutRunner {
     Vec2 force{};
   };
   std::vector<Scheduled> scheduled_;
+  bool waiting_for_contact_ = false;
+  bool ended_ = true;
   Wrench disturbance_at(long long step) const;
+  long long steps_of(double seconds) const;  // rounded to whole physics steps
+  // the recorded states of instant t into out, and their observation; false if any of
+  // them (or the observation) left the divergence box
+  bool observe(std::size_t t, Trajectory& out);
 };
 
 /// eq. 2-3 of the seed: C = sum_{t=0}^{T} ||s_t - g||^2 over the full state (observation).
