@@ -189,8 +189,8 @@ void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
   start(out, width);
   policy.begin_episode(task_.episode());
   for (int t = 0; t < task_.episode().horizon; ++t) {
-    double* record = width > 0 ? out.records.data() + static_cast<std::size_t>(t) *
-                                                          static_cast<std::size_t>(width)
+    double* record = width > 0 ? out.records.data() +
+                                     static_cast<std::size_t>(t) * static_cast<std::size_t>(width)
                                : nullptr;
     if (!advance(policy.act(t, out.states[static_cast<std::size_t>(t)], rng, record), out)) {
       break;

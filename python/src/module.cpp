@@ -100,9 +100,9 @@ class PyWorld {
     }
     world_ = entry.create(values);
   }
-  std::uint32_t add_body(const std::string& name, double half_width, double half_height,
-                         double x, double y, double theta, double vx, double vy, double omega,
-                         bool fixed, double mass, double friction, double restitution) {
+  std::uint32_t add_body(const std::string& name, double half_width, double half_height, double x,
+                         double y, double theta, double vx, double vy, double omega, bool fixed,
+                         double mass, double friction, double restitution) {
     BodyDef d;
     d.name = name;
     d.shape = BoxShape{half_width, half_height};
@@ -419,24 +419,28 @@ PYBIND11_MODULE(_peglab, m) {
       .def(py::init<const std::string&, const py::dict&>(), py::arg("backend"),
            py::arg("settings") = py::dict())
       .def("add_body", &PyWorld::add_body, py::arg("name"), py::arg("half_width"),
-           py::arg("half_height"), py::arg("x") = 0.0, py::arg("y") = 0.0,
-           py::arg("theta") = 0.0, py::arg("vx") = 0.0, py::arg("vy") = 0.0,
-           py::arg("omega") = 0.0, py::arg("fixed") = false, py::arg("mass") = 1.0,
-           py::arg("friction") = 0.3, py::arg("restitution") = 0.0)
+           py::arg("half_height"), py::arg("x") = 0.0, py::arg("y") = 0.0, py::arg("theta") = 0.0,
+           py::arg("vx") = 0.0, py::arg("vy") = 0.0, py::arg("omega") = 0.0,
+           py::arg("fixed") = false, py::arg("mass") = 1.0, py::arg("friction") = 0.3,
+           py::arg("restitution") = 0.0)
       .def("set_gravity",
-           [](PyWorld& w, double gx, double gy) { w.world().set_gravity(Vec2{gx, gy}); })
-      .def("apply_wrench",
-           [](PyWorld& w, std::uint32_t body, double fx, double fy, double torque) {
-             w.world().apply_wrench(w.body(body), Wrench{fx, fy, torque});
-           },
-           py::arg("body"), py::arg("fx"), py::arg("fy"), py::arg("torque") = 0.0)
-      .def("step",
-           [](PyWorld& w, double dt, int count) {
-             if (!(dt > 0.0) || count < 1) throw InputError("step needs dt > 0 and count >= 1");
-             py::gil_scoped_release free;
-             for (int k = 0; k < count; ++k) w.world().step(dt);
-           },
-           py::arg("dt"), py::arg("count") = 1)
+           [](PyWorld& w, double gx, double gy) {
+             w.world().set_gravity(Vec2{gx, gy});
+           })
+      .def(
+          "apply_wrench",
+          [](PyWorld& w, std::uint32_t body, double fx, double fy, double torque) {
+            w.world().apply_wrench(w.body(body), Wrench{fx, fy, torque});
+          },
+          py::arg("body"), py::arg("fx"), py::arg("fy"), py::arg("torque") = 0.0)
+      .def(
+          "step",
+          [](PyWorld& w, double dt, int count) {
+            if (!(dt > 0.0) || count < 1) throw InputError("step needs dt > 0 and count >= 1");
+            py::gil_scoped_release free;
+            for (int k = 0; k < count; ++k) w.world().step(dt);
+          },
+          py::arg("dt"), py::arg("count") = 1)
       .def("pose",
            [](PyWorld& w, std::uint32_t body) {
              const Pose p = w.world().pose(w.body(body));
@@ -447,29 +451,29 @@ PYBIND11_MODULE(_peglab, m) {
              const Twist v = w.world().velocity(w.body(body));
              return py::make_tuple(v.vx, v.vy, v.omega);
            })
-      .def("contacts",
-           [](PyWorld& w) {
-             std::vector<ContactPoint> points;
-             w.world().contacts(points);
-             py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{8}});
-             for (std::size_t i = 0; i < points.size(); ++i) {
-               const ContactPoint& c = points[i];
-               const double row[8] = {static_cast<double>(c.body_a.index),
-                                      static_cast<double>(c.body_b.index),
-                                      c.point.x,
-                                      c.point.y,
-                                      c.normal.x,
-                                      c.normal.y,
-                                      c.normal_impulse,
-                                      c.penetration};
-               std::copy(row, row + 8, out.mutable_data(static_cast<py::ssize_t>(i)));
-             }
-             return out;
-           },
-           "Rows (body_a, body_b, x, y, normal_x, normal_y, normal_impulse, penetration).")
+      .def(
+          "contacts",
+          [](PyWorld& w) {
+            std::vector<ContactPoint> points;
+            w.world().contacts(points);
+            py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{8}});
+            for (std::size_t i = 0; i < points.size(); ++i) {
+              const ContactPoint& c = points[i];
+              const double row[8] = {static_cast<double>(c.body_a.index),
+                                     static_cast<double>(c.body_b.index),
+                                     c.point.x,
+                                     c.point.y,
+                                     c.normal.x,
+                                     c.normal.y,
+                                     c.normal_impulse,
+                                     c.penetration};
+              std::copy(row, row + 8, out.mutable_data(static_cast<py::ssize_t>(i)));
+            }
+            return out;
+          },
+          "Rows (body_a, body_b, x, y, normal_x, normal_y, normal_impulse, penetration).")
       .def("reset", [](PyWorld& w) { w.world().reset(); })
-      .def_property_readonly("body_count",
-                             [](PyWorld& w) { return w.world().body_count(); });
+      .def_property_readonly("body_count", [](PyWorld& w) { return w.world().body_count(); });
 
   m.def("rollout", &rollout, py::arg("task"), py::arg("backend") = "box2d",
         py::arg("policy") = "pd", py::arg("seed") = 0, py::arg("sets") = py::dict(),
@@ -490,10 +494,8 @@ PYBIND11_MODULE(_peglab, m) {
       .def_property_readonly("initial", [](const PyProblem& p) { return p.problem().initial; })
       .def_property_readonly("seed", [](const PyProblem& p) { return p.problem().seed; })
       .def_property_readonly("task", [](const PyProblem& p) { return p.problem().task_name; })
-      .def_property_readonly("backend",
-                             [](const PyProblem& p) { return p.problem().backend_name; })
-      .def_property_readonly("learner",
-                             [](const PyProblem& p) { return p.problem().learner_name; })
+      .def_property_readonly("backend", [](const PyProblem& p) { return p.problem().backend_name; })
+      .def_property_readonly("learner", [](const PyProblem& p) { return p.problem().learner_name; })
       .def("run_batch", &PyProblem::run_batch, py::arg("thetas"), py::arg("iteration") = 1,
            py::arg("noise_free") = false)
       .def(
