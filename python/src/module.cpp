@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -194,6 +195,7 @@ class PyBatch {
  public:
   std::vector<RolloutSample> samples;
   std::vector<char> success;
+  double seconds = 0.0;  // wall time of the C++ batch alone (BENCHMARKS.md "Python")
 };
 
 class PyProblem {
@@ -224,6 +226,7 @@ class PyProblem {
     batch.samples.resize(k_count);
     batch.success.resize(k_count);
     py::gil_scoped_release free;
+    const auto started = std::chrono::steady_clock::now();
     tbb::task_arena arena(jobs_);
     tbb::enumerable_thread_specific<std::unique_ptr<ProblemRollouts>> workers;
     arena.execute([&] {
@@ -236,6 +239,8 @@ class PyProblem {
         batch.success[k] = w->succeeded() ? 1 : 0;
       });
     });
+    batch.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return batch;
   }
 
@@ -259,6 +264,7 @@ py::dict batch_dict(const PyBatch& b) {
   d["cost"] = cost;
   d["diverged"] = diverged;
   d["success"] = success;
+  d["seconds"] = b.seconds;
   return d;
 }
 
