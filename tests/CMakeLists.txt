@@ -70,6 +70,11 @@ add_test(NAME installed_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out ${CMAKE_CXX_COMPILER})
 
+# The rollout player (issue 14): a self-contained page, checked in headless Chromium.
+add_test(NAME cli_render
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_test.sh $<TARGET_FILE:peglab>
+          $<TARGET_FILE:peglab_example_plugin> ${CMAKE_CURRENT_BINARY_DIR}/render_out)
+
 add_test(NAME cli_suite
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_test.sh $<TARGET_FILE:peglab>
           ${CMAKE_CURRENT_BINARY_DIR}/suite_out)

@@ -21,6 +21,7 @@
 #include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/plugins.hpp"
 #include "peglab/experiments/refine.hpp"
+#include "peglab/experiments/render.hpp"
 #include "peglab/experiments/robustness.hpp"
 #include "peglab/experiments/settings.hpp"
 #include "peglab/experiments/suite.hpp"
@@ -387,6 +388,28 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
   compare->add_option("--out", compare_args.out,
                       "write every trajectory to one CSV with a leading backend column");
 
+  RenderArgs render_args;
+  CLI::App* render = app.add_subcommand(
+      "render", "write an HTML player of the same episode on several backends, side by side");
+  render->add_option("--task", render_args.task, "task name")->capture_default_str();
+  render
+      ->add_option("--backends", render_args.backends,
+                   "comma-separated backends (default: every built backend)")
+      ->delimiter(',');
+  render->add_option("--policy", render_args.policy, "policy name")->capture_default_str();
+  render->add_option("--set", render_args.sets, kSetHelp)->allow_extra_args(false);
+  render->add_option("--seed", render_args.seed, "seed of the rollouts' random stream")
+      ->check(kSeedCheck)
+      ->capture_default_str();
+  render
+      ->add_option("--out", render_args.out,
+                   "the page to write: one self-contained HTML file (no network needed)")
+      ->capture_default_str();
+  render->add_option("--gif", render_args.gif,
+                     "also an animated GIF of the episode (matplotlib with pillow)");
+  render->add_option("--python", render_args.python, "the Python that makes the GIF")
+      ->capture_default_str();
+
   RefineArgs refine_args;
   CLI::App* refine = app.add_subcommand(
       "refine",
@@ -551,6 +574,7 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     }
     if (rollout->parsed()) return run_rollout(catalog, rollout_args);
     if (compare->parsed()) return run_compare(catalog, compare_args);
+    if (render->parsed()) return run_render(catalog, render_args);
     if (refine->parsed()) return run_refine(catalog, refine_args);
     if (check_task->parsed()) return run_check_task(catalog, check_args);
     if (robust->parsed()) return run_robustness(catalog, robust_args);
