@@ -317,6 +317,22 @@ ProblemRollouts::ProblemRollouts(const LearningProblem& problem, std::unique_ptr
                                  int substeps)
     : problem_(problem), runner_(std::move(world), *problem.task, substeps) {}
 
+std::unique_ptr<Policy> make_problem_policy(const LearningProblem& problem,
+                                            const Eigen::VectorXd& theta, bool noise_free) {
+  if (problem.policy_name == "dmp") {
+    DmpConfig c = problem.dmp;
+    if (noise_free) c.exploration = Exploration::none;
+    auto policy = std::make_unique<DmpPolicy>(c);
+    set_dmp_parameters(*policy, problem.dofs, theta);
+    return policy;
+  }
+  LinearGaussianConfig c = problem.linear;
+  if (noise_free) c.variance.setZero();
+  auto policy = std::make_unique<LinearGaussianPolicy>(c);
+  policy->set_parameters(theta);
+  return policy;
+}
+
 RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey& key,
                                    bool noise_free) {
   RandomStream rng(key);

@@ -24,13 +24,26 @@ namespace {
 // JSON has no NaN or infinity: a diverged body's pose is written as null
 std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
-// One engine's episode: every body's pose at each instant and the contacts after each
+// a JSON string literal of a name (names are identifiers, but quote what needs it)
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '<') {  // never "</script>" inside the page's script
+      out += "\\u003c";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+// One panel's episode: every body's pose at each instant and the contacts after each
 // control step, run with the same runner loop as `peglab rollout` (start/advance)
-std::string engine_json(const Task& task, const PolicyEntry& policy_entry,
-                        const ParamSet& policy_params, const BackendEntry& backend,
-                        const ParamSet& settings, std::uint64_t seed, std::size_t body_count) {
-  RolloutRunner runner(backend.create(settings), task);
-  const std::unique_ptr<Policy> policy = policy_entry.make(policy_params);
+std::string engine_json(const Task& task, const PlayerRun& run, std::uint64_t seed,
+                        std::size_t body_count) {
+  RolloutRunner runner(run.make_world(), task);
+  const std::unique_ptr<Policy> policy = run.make_policy();
   RandomStream rng(StreamKey{seed, 0, 0, 0});
   Trajectory tr;
   const int width = policy->record_width();
@@ -70,23 +83,9 @@ std::string engine_json(const Task& task, const PolicyEntry& policy_entry,
   contacts += "]";
   const bool success = !tr.diverged && task.success(tr);
   return fmt::format(
-      R"({{"name":"{}","steps":{},"success":{},"diverged":{},"diverged_at":{},"frames":{},)"
+      R"({{"name":{},"steps":{},"success":{},"diverged":{},"diverged_at":{},"frames":{},)"
       R"("contacts":{}}})",
-      backend.name, tr.steps, success, tr.diverged, tr.diverged_at, frames, contacts);
-}
-
-// a JSON string literal of a name (names are identifiers, but quote what needs it)
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '<') {  // never "</script>" inside the page's script
-      out += "\\u003c";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
+      quoted(run.label), tr.steps, success, tr.diverged, tr.diverged_at, frames, contacts);
 }
 
 // render_gif.py: an installed peglab's (<prefix>/share/peglab beside <prefix>/bin), else
@@ -100,6 +99,45 @@ std::string gif_script() {
 }
 
 }  // namespace
+
+std::string player_page(const Task& task, const std::vector<PlayerRun>& runs,
+                        const PlayerTitle& title, std::string* data_json) {
+  // the scene: every body, its role and size (moving bodies are drawn from the frames)
+  SceneRecorder scene;
+  const BodyId actuated = task.build(scene);
+  const std::vector<BodyId> recorded = check_task_scene(task, scene.bodies, actuated);
+  std::string bodies = "[";
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const BodyDef& b = scene.bodies[i];
+    const BodyId id{static_cast<std::uint32_t>(i)};
+    const char* role = b.type == BodyType::fixed ? "fixed"
+                       : id == actuated          ? "actuated"
+                       : std::find(recorded.begin(), recorded.end(), id) != recorded.end()
+                           ? "tracked"
+                           : "dynamic";
+    bodies += fmt::format(R"({}{{"name":{},"half_width":{},"half_height":{},"role":"{}"}})",
+                          i > 0 ? "," : "", quoted(b.name), b.shape.half_width, b.shape.half_height,
+                          role);
+  }
+  bodies += "]";
+  std::string engines = "[";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (i > 0) engines += ",";
+    engines += engine_json(task, runs[i], title.seed, scene.bodies.size());
+  }
+  engines += "]";
+  const EpisodeSpec& ep = task.episode();
+  const std::string data = fmt::format(
+      R"({{"task":{},"policy":{},"seed":{},"control_period":{},"substeps":{},"bodies":{},)"
+      R"("engines":{}}})",
+      quoted(title.task), quoted(title.policy), title.seed, ep.control_period, ep.substeps, bodies,
+      engines);
+  std::string page = kPlayerPage;
+  const std::string marker = "PEGLAB_PLAYER_DATA";
+  page.replace(page.find(marker), marker.size(), data);
+  if (data_json != nullptr) *data_json = data;
+  return page;
+}
 
 int run_render(const Catalog& catalog, const RenderArgs& args) {
   const TaskEntry& task_entry = catalog.tasks.at(args.task);
@@ -123,41 +161,15 @@ int run_render(const Catalog& catalog, const RenderArgs& args) {
   }
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, &std::fclose);
 
-  // the scene: every body, its role and size (moving bodies are drawn from the frames)
-  SceneRecorder scene;
-  const BodyId actuated = task->build(scene);
-  const std::vector<BodyId> recorded = check_task_scene(*task, scene.bodies, actuated);
-  std::string bodies = "[";
-  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    const BodyDef& b = scene.bodies[i];
-    const BodyId id{static_cast<std::uint32_t>(i)};
-    const char* role = b.type == BodyType::fixed ? "fixed"
-                       : id == actuated          ? "actuated"
-                       : std::find(recorded.begin(), recorded.end(), id) != recorded.end()
-                           ? "tracked"
-                           : "dynamic";
-    bodies += fmt::format(R"({}{{"name":{},"half_width":{},"half_height":{},"role":"{}"}})",
-                          i > 0 ? "," : "", quoted(b.name), b.shape.half_width, b.shape.half_height,
-                          role);
+  std::vector<PlayerRun> runs;
+  for (const BackendEntry* b : backends) {
+    const ParamSet& settings = params.backend(b->name);
+    runs.push_back({b->name, [b, &settings] { return b->create(settings); },
+                    [&] { return policy_entry.make(params.policy); }});
   }
-  bodies += "]";
-  std::string engines = "[";
-  for (std::size_t i = 0; i < backends.size(); ++i) {
-    if (i > 0) engines += ",";
-    engines += engine_json(*task, policy_entry, params.policy, *backends[i],
-                           params.backend(backends[i]->name), args.seed, scene.bodies.size());
-  }
-  engines += "]";
-  const EpisodeSpec& ep = task->episode();
-  const std::string data = fmt::format(
-      R"({{"task":{},"policy":{},"seed":{},"control_period":{},"substeps":{},"bodies":{},)"
-      R"("engines":{}}})",
-      quoted(args.task), quoted(args.policy), args.seed, ep.control_period, ep.substeps, bodies,
-      engines);
-
-  std::string page = kPlayerPage;
-  const std::string marker = "PEGLAB_PLAYER_DATA";
-  page.replace(page.find(marker), marker.size(), data);
+  std::string data;
+  const std::string page =
+      player_page(*task, runs, PlayerTitle{args.task, args.policy, args.seed}, &data);
   const bool written = std::fwrite(page.data(), 1, page.size(), f) == page.size();
   closer.release();
   if (std::fclose(f) != 0 || !written) throw RunError("cannot write '" + args.out + "'");

@@ -752,6 +752,15 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     }
   }
 
+  if (!in.player.empty()) {
+    line(
+        fmt::format("Player: [{}]({}) plays the policy of Fig. 1 on each engine (its own "
+                    "learned one, noise-free) side by side, with the contacts; open it in a "
+                    "browser (one self-contained page, no network).",
+                    in.player, in.player));
+    line();
+  }
+
   // learning tables
   for (const ReportGroup& g : in.groups) {
     line(fmt::format("## Learning: {} ({} policy, {} physics substeps per control step)", g.name,

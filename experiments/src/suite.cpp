@@ -26,6 +26,7 @@
 #include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/process.hpp"
 #include "peglab/experiments/refine.hpp"
+#include "peglab/experiments/render.hpp"
 #include "peglab/experiments/report.hpp"
 #include "peglab/experiments/robustness.hpp"
 #include "peglab/experiments/store.hpp"
@@ -700,25 +701,30 @@ Unit transfer_unit(const Catalog& catalog, const SuiteSpec& spec, const Learning
   return u;
 }
 
+// The run Fig. 1 (and the report's player) shows on an engine: the first learned run,
+// PI^2 first (the seed's Fig. 1 is a learned insertion), then the other learners, lowest
+// seed first; an empty learner when none learned
+struct FilmstripRun {
+  std::string learner;
+  std::uint64_t seed = 0;
+  Eigen::VectorXd theta;
+};
+FilmstripRun filmstrip_run(const ResultStore& store, const std::string& group,
+                           const std::string& backend) {
+  const auto found = store.query(fmt::format(
+      "SELECT learner, seed, theta FROM learning_runs WHERE grp = '{}' AND backend = '{}' AND "
+      "learned = 1 ORDER BY learner != 'pi2', learner, seed LIMIT 1",
+      group, backend));
+  if (found.empty()) return {};
+  return {found[0][0], std::stoull(found[0][1]), split_theta(found[0][2])};
+}
+
 Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
                     const std::string& backend, const ResultStore& store) {
   Unit u;
   u.key = "filmstrip/" + backend;
   u.kind = "filmstrip";
-  // the first learned run on this engine: PI^2 first (the seed's Fig. 1 is a learned
-  // insertion), then the other learners, lowest seed first
-  const auto found = store.query(fmt::format(
-      "SELECT learner, seed, theta FROM learning_runs WHERE grp = '{}' AND backend = '{}' AND "
-      "learned = 1 ORDER BY learner != 'pi2', learner, seed LIMIT 1",
-      g.name, backend));
-  std::string learner;
-  std::uint64_t seed = 0;
-  Eigen::VectorXd theta;
-  if (!found.empty()) {
-    learner = found[0][0];
-    seed = std::stoull(found[0][1]);
-    theta = split_theta(found[0][2]);
-  }
+  const auto [learner, seed, theta] = filmstrip_run(store, g.name, backend);
   LearningProblem problem = with_learner(g.base, *g.experiment, learner.empty() ? "pi2" : learner);
   u.run = [&catalog, &spec, problem = std::move(problem), theta, learner, seed,
            backend]() -> std::vector<StoreRows> {
@@ -1083,6 +1089,50 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
   if (film != nullptr) write_geometry(*film->base.task, (csv / "geometry.csv").string());
 }
 
+// players/learned.html: on each engine the policy Fig. 1 draws (its own learned one),
+// side by side in one rollout player (README "Watching an episode"); "" when no engine
+// learned the filmstrip group's task
+std::string write_learned_player(const Catalog& catalog, const SuiteSpec& spec,
+                                 const ResultStore& store, const fs::path& out) {
+  const LearningGroup* film = nullptr;
+  for (const LearningGroup& g : spec.groups) {
+    if (g.name == spec.filmstrip_group) film = &g;
+  }
+  if (film == nullptr) return "";
+  std::vector<LearningProblem> problems;  // kept alive while the page is made
+  std::vector<FilmstripRun> chosen;
+  std::vector<std::string> engines;
+  for (const std::string& backend : spec.backends) {
+    FilmstripRun r = filmstrip_run(store, film->name, backend);
+    if (r.learner.empty()) continue;
+    problems.push_back(with_learner(film->base, *film->experiment, r.learner));
+    chosen.push_back(std::move(r));
+    engines.push_back(backend);
+  }
+  if (engines.empty()) return "";
+  std::vector<PlayerRun> runs;
+  for (std::size_t i = 0; i < engines.size(); ++i) {
+    const LearningProblem& problem = problems[i];
+    const BackendEntry& backend = catalog.backends.at(engines[i]);
+    const Eigen::VectorXd theta = chosen[i].theta;
+    runs.push_back(
+        {fmt::format("{} ({}, seed {})", engines[i], chosen[i].learner, chosen[i].seed),
+         [&problem, &backend] { return backend.create(problem.settings_for(backend.name)); },
+         [&problem, theta] { return make_problem_policy(problem, theta, true); }});
+  }
+  const std::string page =
+      player_page(*film->base.task, runs,
+                  PlayerTitle{film->base.task_name, film->base.policy_name + " as learned", 0});
+  fs::create_directories(out / "players");
+  const fs::path path = out / "players" / "learned.html";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr || std::fwrite(page.data(), 1, page.size(), f) != page.size() ||
+      std::fclose(f) != 0) {
+    throw RunError("cannot write '" + path.string() + "'");
+  }
+  return "players/learned.html";
+}
+
 // Runs the figure script (an argument vector, no shell: any path works); returns what to
 // say in the report about the figures.
 std::string make_figures(const SuiteArgs& args, const SuiteSpec& spec, const fs::path& out) {
@@ -1355,6 +1405,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   store.set_meta("last_wall_seconds", fmt::format("{:.1f}", seconds));
 
   export_csvs(store, spec, out / "csv");
+  const std::string player = write_learned_player(catalog, spec, store, out);
   const std::string figures_note = make_figures(args, spec, out);
   ReportInputs inputs;
   inputs.suite_path = spec.path;
@@ -1422,6 +1473,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   }
   for (const PluginRecord& p : spec.plugins) inputs.plugins.emplace_back(p.path, p.sha256);
   inputs.figures_note = figures_note;
+  inputs.player = player;
   inputs.wall_seconds = seconds;
   inputs.jobs = jobs;
   write_report(store, inputs, (out / "report.md").string());

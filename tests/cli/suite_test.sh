@@ -25,6 +25,10 @@ grep -q "## Discretisation: what changes with the physics step" "$out/a/report.m
 grep -q "### The value grid at both steps" "$out/a/report.md" || fail "report has no grid at both steps"
 grep -q "rerun at the reference step" "$out/a/report.md" || fail "report has no learned policies rerun"
 grep -q "## Robustness to pushes (the seed's section 6)" "$out/a/report.md" || fail "report has no robustness part"
+# the rollout player of the learned insertions, linked from the report, one panel per engine
+grep -qF "Player: [players/learned.html](players/learned.html)" "$out/a/report.md" || fail "report does not link the player"
+[ -f "$out/a/players/learned.html" ] || fail "no players/learned.html"
+grep -qF '"name":"box2d (' "$out/a/players/learned.html" || fail "the player has no box2d panel"
 grep -q "^| box2d | dmp | " "$out/a/report.md" || fail "report has no robustness row for the DMP on box2d"
 # every learned run of group dmp at both magnitudes, 3 episodes each
 learned=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM learning_runs WHERE grp = 'dmp' AND learned = 1")

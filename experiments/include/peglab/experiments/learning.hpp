@@ -72,6 +72,11 @@ LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFi
 LearningProblem with_learner(const LearningProblem& problem, const ExperimentFile& file,
                              const std::string& learner);
 
+/// The problem's policy (DMP or linear Gaussian) with parameters theta, without its
+/// exploration when noise_free: the policy ProblemRollouts::run runs.
+std::unique_ptr<Policy> make_problem_policy(const LearningProblem& problem,
+                                            const Eigen::VectorXd& theta, bool noise_free);
+
 /// Rollouts of a problem's policy on one world (one per thread).
 class ProblemRollouts {
  public:

@@ -4,6 +4,8 @@
 // scrubber, the step and time, and the contact points and normals of each control step.
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,5 +28,24 @@ struct RenderArgs {
 
 /// Runs the episode on each backend (as `peglab compare` does) and writes the player.
 int run_render(const Catalog& catalog, const RenderArgs& args);
+
+/// One panel of a player: an episode of the task on a fresh world with a fresh policy.
+struct PlayerRun {
+  std::string label;  ///< the panel's name, e.g. "box2d (pi2, seed 1)"
+  std::function<std::unique_ptr<World>()> make_world;
+  std::function<std::unique_ptr<Policy>()> make_policy;
+};
+
+/// What the page's title says.
+struct PlayerTitle {
+  std::string task;
+  std::string policy;
+  std::uint64_t seed = 0;
+};
+
+/// The player page of the runs (each episode with stream {seed, 0, 0, 0}, as `peglab
+/// rollout`); also returns the page's data as JSON (for the GIF).
+std::string player_page(const Task& task, const std::vector<PlayerRun>& runs,
+                        const PlayerTitle& title, std::string* data_json = nullptr);
 
 }  // namespace peglab

@@ -40,6 +40,7 @@ struct ReportRefinement {
 
 struct ReportInputs {
   std::string suite_path;
+  std::string player;  ///< the rollout player of the learned insertions, relative; "" none
   std::string suite_text;
   std::string description;
   std::vector<std::string> backends;
