@@ -195,6 +195,7 @@ class PyBatch {
  public:
   std::vector<RolloutSample> samples;
   std::vector<char> success;
+  std::vector<Trajectory> trajectories;  // kept when asked for (evaluate(trajectories=True))
   double seconds = 0.0;  // wall time of the C++ batch alone (BENCHMARKS.md "Python")
 };
 
@@ -216,7 +217,8 @@ class PyProblem {
 
   // K rollouts, parameters from the rows of thetas, rollout k with stream (seed, run,
   // iteration, k) as in run_learning: the same batch as `peglab learn`'s at that iteration
-  PyBatch run_batch(const Eigen::MatrixXd& thetas, std::uint64_t iteration, bool noise_free) {
+  PyBatch run_batch(const Eigen::MatrixXd& thetas, std::uint64_t iteration, bool noise_free,
+                    bool keep_trajectories = false) {
     if (thetas.cols() != parameter_count()) {
       throw InputError("expected parameter vectors of " + std::to_string(parameter_count()) +
                        " numbers (rows), got " + std::to_string(thetas.cols()));
@@ -225,6 +227,7 @@ class PyProblem {
     const auto k_count = static_cast<std::size_t>(thetas.rows());
     batch.samples.resize(k_count);
     batch.success.resize(k_count);
+    if (keep_trajectories) batch.trajectories.resize(k_count);
     py::gil_scoped_release free;
     const auto started = std::chrono::steady_clock::now();
     tbb::task_arena arena(jobs_);
@@ -237,6 +240,7 @@ class PyProblem {
         batch.samples[k] =
             w->run(theta, StreamKey{problem_.seed, problem_.run, iteration, k}, noise_free);
         batch.success[k] = w->succeeded() ? 1 : 0;
+        if (keep_trajectories) batch.trajectories[k] = w->trajectory();
       });
     });
     batch.seconds =
@@ -265,6 +269,30 @@ py::dict batch_dict(const PyBatch& b) {
   d["diverged"] = diverged;
   d["success"] = success;
   d["seconds"] = b.seconds;
+  if (!b.trajectories.empty()) {
+    // (K, T + 1, 6) observations and (K, T, 3) actions; NaN after a rollout's last step
+    // (a diverged one stops early), steps (K,) says how many are real
+    const Trajectory& first = b.trajectories.front();
+    const auto horizon = static_cast<py::ssize_t>(first.actions.size());
+    py::array_t<double> states({n, horizon + 1, py::ssize_t{6}});
+    py::array_t<double> actions({n, horizon, py::ssize_t{3}});
+    py::array_t<int> steps(n);
+    std::fill(states.mutable_data(), states.mutable_data() + states.size(), std::nan(""));
+    std::fill(actions.mutable_data(), actions.mutable_data() + actions.size(), std::nan(""));
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const Trajectory& tr = b.trajectories[static_cast<std::size_t>(k)];
+      steps.mutable_at(k) = tr.steps;
+      std::copy(tr.states.data()->data(), tr.states.data()->data() + (tr.steps + 1) * 6,
+                states.mutable_data(k));
+      if (tr.steps > 0) {
+        std::copy(tr.actions.data()->data(), tr.actions.data()->data() + tr.steps * 3,
+                  actions.mutable_data(k));
+      }
+    }
+    d["states"] = states;
+    d["actions"] = actions;
+    d["steps"] = steps;
+  }
   return d;
 }
 
@@ -503,13 +531,17 @@ PYBIND11_MODULE(_peglab, m) {
       .def_property_readonly("backend", [](const PyProblem& p) { return p.problem().backend_name; })
       .def_property_readonly("learner", [](const PyProblem& p) { return p.problem().learner_name; })
       .def("run_batch", &PyProblem::run_batch, py::arg("thetas"), py::arg("iteration") = 1,
-           py::arg("noise_free") = false)
+           py::arg("noise_free") = false, py::arg("trajectories") = false)
       .def(
           "evaluate",
-          [](PyProblem& p, const Eigen::MatrixXd& thetas, std::uint64_t iteration,
-             bool noise_free) { return batch_dict(p.run_batch(thetas, iteration, noise_free)); },
+          [](PyProblem& p, const Eigen::MatrixXd& thetas, std::uint64_t iteration, bool noise_free,
+             bool trajectories) {
+            return batch_dict(p.run_batch(thetas, iteration, noise_free, trajectories));
+          },
           py::arg("thetas"), py::arg("iteration") = 1, py::arg("noise_free") = true,
-          "Costs, success and divergence of each row of thetas (in parallel, GIL released).")
+          py::arg("trajectories") = false,
+          "Costs, success and divergence of each row of thetas (in parallel, GIL released); "
+          "with trajectories=True also states (K, T+1, 6), actions (K, T, 3) and steps (K,).")
       .def(
           "make_learner",
           [](const PyProblem& p, std::optional<std::string> name) { return PyLearner(p, name); },

@@ -110,6 +110,15 @@ def test_a_batch_runs_in_parallel_identically_and_matches_the_learning_runs_reco
     b = two.evaluate(thetas)
     assert np.array_equal(a["cost"], b["cost"]) and np.array_equal(a["success"], b["success"])
     assert a["cost"].shape == (8,) and a["cost"].dtype == np.float64
+    # with the trajectories: the same arrays as one rollout of each row
+    full = one.evaluate(thetas[:2], trajectories=True)
+    assert full["states"].shape[0] == 2 and full["states"].shape[2] == 6
+    assert full["actions"].shape[1] == full["states"].shape[1] - 1
+    assert np.array_equal(full["cost"], a["cost"][:2])
+    single = one.evaluate(thetas[1:2], trajectories=True)
+    assert np.array_equal(single["states"][0], full["states"][1], equal_nan=True)
+    steps = full["steps"][0]
+    assert np.isfinite(full["states"][0, :steps + 1]).all()
 
     # drive the problem's own learner from Python: the same records as `peglab learn`
     status, _, err = run_cli(peglab_cli, "learn", experiment, "--learner", "pi2", "--set",
