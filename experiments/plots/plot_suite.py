@@ -859,7 +859,7 @@ def fig_robustness(csv_dir, figures_dir):
     engines = engines_of(rows)
     fig, axes = plt.subplots(1, len(engines), figsize=(4.2 * len(engines), 3.6), sharey=True,
                              squeeze=False, constrained_layout=True)
-    fig.suptitle("Success under pushes, pooled over learned policies (Wilson 95% intervals)")
+    fig.suptitle("Success under outside forces, pooled over learned policies (Wilson 95% intervals)")
     for ax, engine in zip(axes[0], engines):
         for policy, style in (("dmp", "o-"), ("linear_gaussian", "s--")):
             sums = {}
@@ -876,7 +876,7 @@ def fig_robustness(csv_dir, figures_dir):
             ax.fill_between(ms, lo, hi, alpha=0.2)
             ax.plot(ms, rate, style, label=policy)
         ax.set_title(engine)
-        ax.set_xlabel("push magnitude")
+        ax.set_xlabel("magnitude (impulse m/s, force N, or noise σ N)")
         ax.axhline(0.5, color="0.6", linewidth=0.8)
         ax.set_ylim(-0.02, 1.02)
         ax.grid(True, color="0.9", linewidth=0.6)

@@ -869,7 +869,8 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
                          : fmt::format("{:.3g}", h);
   };
   if (in.robustness) {
-    line("## Robustness to pushes (the seed's section 6)");
+    line(in.robustness_noise ? "## Stability under execution noise (the seed's section 6)"
+                             : "## Robustness to pushes (the seed's section 6)");
     line();
     line(
         "Learned policies (every learned run of the groups in [robustness]) rerun on their own "
@@ -905,6 +906,25 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
         half[policy] = half_success_magnitude(ms, rates);
         line(fmt::format("| {} | {} | {:.0f} | {} | {} |", b, policy, points.front()[3], cells,
                          half_text(half[policy])));
+        if (in.robustness_noise) {
+          // "very unstable": already the grid's smallest noise above zero halves success
+          const auto small =
+              std::find_if(points.begin(), points.end(), [](const auto& p) { return p[0] > 0.0; });
+          if (small != points.end()) {
+            const auto [lo, hi] =
+                wilson_interval(static_cast<int>((*small)[1]), static_cast<int>((*small)[2]));
+            const std::string verdict = hi < 0.5   ? "agrees"
+                                        : lo > 0.5 ? "does not agree"
+                                                   : "inconclusive";
+            robustness_claims.push_back(fmt::format(
+                "- **{}, {} policy, section 6: \"the learned policies are very unstable\"** — "
+                "{}. At the grid's smallest noise σ = {:g} N: {:.0f}/{:.0f} [{:.2f}, {:.2f}] "
+                "succeed; 50% at σ = {} (agrees when the Wilson interval at that σ lies below "
+                "one half, does not agree when above).",
+                b, policy, verdict, (*small)[0], (*small)[1], (*small)[2], lo, hi,
+                half_text(half[policy])));
+          }
+        }
       }
       if (curves.count("dmp") > 0 && curves.count("linear_gaussian") > 0) {
         // the claim: separated intervals at some magnitude, in one direction only

@@ -25,12 +25,25 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
   file.require_keys_in(t, keys);
   DisturbanceSpec spec;
   const std::string kind = file.string(t, "kind").value_or("impulse");
-  if (kind != "impulse" && kind != "force") {
+  if (kind != "impulse" && kind != "force" && kind != "noise") {
     throw InputError(file.where(t, "kind") +
                      "kind must be \"impulse\" (a velocity change, "
-                     "magnitudes in m/s) or \"force\" (a pulse, in N)");
+                     "magnitudes in m/s), \"force\" (a pulse, in N) or \"noise\" (execution "
+                     "noise: sigma [N] of a Gaussian force at every control step)");
   }
-  spec.kind = kind == "impulse" ? DisturbanceKind::impulse : DisturbanceKind::force_pulse;
+  spec.kind = kind == "impulse" ? DisturbanceKind::impulse
+              : kind == "force" ? DisturbanceKind::force_pulse
+                                : DisturbanceKind::noise;
+  if (spec.kind == DisturbanceKind::noise) {
+    // noise acts at every control step in every direction: timing keys have no meaning
+    for (const char* key : {"duration", "direction", "timing", "window", "count"}) {
+      if (file.has_key(t, key)) {
+        throw InputError(file.where(t, key) + "'" + key +
+                         "' does not apply to kind \"noise\" (a force with N(0, sigma^2) "
+                         "components at every control step)");
+      }
+    }
+  }
   const auto magnitudes = file.reals(t, "magnitudes");
   if (!magnitudes) throw InputError(file.where(t, "") + "[" + t + "] needs 'magnitudes'");
   for (std::size_t i = 0; i < magnitudes->size(); ++i) {
@@ -133,24 +146,33 @@ int run_robustness(const Catalog& catalog, const RobustnessArgs& args) {
     fmt::print(csv, "backend,magnitude,samples,successes,diverged,wilson_low,wilson_high\n");
   }
   const DisturbanceSpec& s = *spec;
-  fmt::print("robustness of the {} policy of '{}' ({} on task {}), theta ({}):\n",
-             problem.policy_name, args.experiment,
-             s.kind == DisturbanceKind::impulse
-                 ? "velocity impulses [m/s]"
-                 : fmt::format("force pulses of {} s [N]", s.duration),
-             problem.task_name, fmt::join(theta, ", "));
   fmt::print(
-      "  {} per episode, direction {}, {} {}..{} s; {} episodes per magnitude, draw seed {}\n",
-      s.count, s.lateral ? "lateral (+-x)" : "uniform on the circle",
-      s.at_first_contact ? "delay after the first contact" : "time", s.window_start, s.window_end,
-      s.samples, s.seed);
+      "robustness of the {} policy of '{}' ({} on task {}), theta ({}):\n", problem.policy_name,
+      args.experiment,
+      s.kind == DisturbanceKind::impulse ? "velocity impulses [m/s]"
+      : s.kind == DisturbanceKind::noise
+          ? std::string("execution noise, sigma [N] of each force component per control step")
+          : fmt::format("force pulses of {} s [N]", s.duration),
+      problem.task_name, fmt::join(theta, ", "));
+  if (s.kind == DisturbanceKind::noise) {
+    fmt::print("  at every control step; {} episodes per magnitude, draw seed {}\n", s.samples,
+               s.seed);
+  } else {
+    fmt::print(
+        "  {} per episode, direction {}, {} {}..{} s; {} episodes per magnitude, draw seed {}\n",
+        s.count, s.lateral ? "lateral (+-x)" : "uniform on the circle",
+        s.at_first_contact ? "delay after the first contact" : "time", s.window_start, s.window_end,
+        s.samples, s.seed);
+  }
   for (const BackendEntry* b : backends) {
     std::vector<int> successes(s.magnitudes.size(), 0), diverged(s.magnitudes.size(), 0);
     // one world per magnitude; each count is a sum over samples, so the order is free
     tbb::parallel_for(std::size_t{0}, s.magnitudes.size(), [&](std::size_t i) {
       ProblemRollouts rollouts(problem, b);
       for (int j = 0; j < s.samples; ++j) {
-        rollouts.set_disturbances(draw_disturbances(s, s.magnitudes[i], j));
+        rollouts.set_disturbances(draw_disturbances(s, s.magnitudes[i], j,
+                                                    problem.task->episode().horizon,
+                                                    problem.task->episode().control_period));
         (void)rollouts.run(theta, StreamKey{problem.seed}, /*noise_free=*/true);
         successes[i] += rollouts.succeeded() ? 1 : 0;
         diverged[i] += rollouts.trajectory().diverged ? 1 : 0;

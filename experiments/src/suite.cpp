@@ -783,7 +783,9 @@ Unit robustness_unit(const Catalog& catalog, const SuiteSpec& spec, const Learni
     for (const double magnitude : spec.pushes.magnitudes) {
       long long successes = 0, diverged = 0;
       for (int j = 0; j < spec.pushes.samples; ++j) {
-        rollouts.set_disturbances(draw_disturbances(spec.pushes, magnitude, j));
+        rollouts.set_disturbances(draw_disturbances(spec.pushes, magnitude, j,
+                                                    problem.task->episode().horizon,
+                                                    problem.task->episode().control_period));
         (void)rollouts.run(theta, StreamKey{seed}, true);
         successes += rollouts.succeeded() ? 1 : 0;
         diverged += rollouts.trajectory().diverged ? 1 : 0;
@@ -1461,15 +1463,24 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   inputs.robustness = spec.robustness;
   if (spec.robustness) {
     const DisturbanceSpec& d = spec.pushes;
-    inputs.robustness_text = fmt::format(
-        "{} per episode, {}, {} {}..{} s; {} episodes per magnitude and learned policy "
-        "(draw seed {}; the same draws for every policy and engine)",
-        d.kind == DisturbanceKind::impulse
-            ? "velocity impulses [m/s], " + std::to_string(d.count)
-            : fmt::format("force pulses of {} s [N], {}", d.duration, d.count),
-        d.lateral ? "lateral (±x)" : "directions uniform on the circle",
-        d.at_first_contact ? "delay after the first contact" : "at a time in", d.window_start,
-        d.window_end, d.samples, d.seed);
+    inputs.robustness_noise = d.kind == DisturbanceKind::noise;
+    inputs.robustness_text =
+        inputs.robustness_noise
+            ? fmt::format(
+                  "execution noise: at every control step a force with independent N(0, σ²) "
+                  "components along x and y, σ the magnitude [N]; {} episodes per magnitude "
+                  "and learned policy (draw seed {}; the same noise paths for every σ, policy "
+                  "and engine)",
+                  d.samples, d.seed)
+            : fmt::format(
+                  "{} per episode, {}, {} {}..{} s; {} episodes per magnitude and learned "
+                  "policy (draw seed {}; the same draws for every policy and engine)",
+                  d.kind == DisturbanceKind::impulse
+                      ? "velocity impulses [m/s], " + std::to_string(d.count)
+                      : fmt::format("force pulses of {} s [N], {}", d.duration, d.count),
+                  d.lateral ? "lateral (±x)" : "directions uniform on the circle",
+                  d.at_first_contact ? "delay after the first contact" : "at a time in",
+                  d.window_start, d.window_end, d.samples, d.seed);
   }
   for (const PluginRecord& p : spec.plugins) inputs.plugins.emplace_back(p.path, p.sha256);
   inputs.figures_note = figures_note;

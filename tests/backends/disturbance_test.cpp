@@ -90,6 +90,23 @@ TEST_CASE("a_force_pulse_changes_the_velocity_by_f_tau_over_m") {
   CHECK(end[4] == doctest::Approx(-0.375).epsilon(1e-5));
 }
 
+TEST_CASE("execution_noise_changes_the_velocity_by_the_sum_of_its_impulses") {
+  // a free 2 kg box: after 10 control steps of 0.1 s, v = sum_t F_t 0.1 s / 2 kg exactly
+  const FreeBox task(false);
+  DisturbanceSpec spec;
+  spec.kind = DisturbanceKind::noise;
+  const std::vector<Disturbance> noise = draw_disturbances(spec, 2.0, 5, 10, 0.1);
+  double vx = 0.0, vy = 0.0;
+  for (const Disturbance& d : noise) {
+    vx += d.magnitude * std::cos(d.direction) * 0.1 / 2.0;
+    vy += d.magnitude * std::sin(d.direction) * 0.1 / 2.0;
+  }
+  const State end = run_with(task, noise).final_state();
+  CHECK(std::hypot(vx, vy) > 0.1);  // the noise did push
+  CHECK(end[3] == doctest::Approx(vx).epsilon(1e-5));
+  CHECK(end[4] == doctest::Approx(vy).epsilon(1e-5));
+}
+
 TEST_CASE("a_disturbance_at_first_contact_waits_for_the_contact") {
   // pushed right at 1 m/s, the box meets the wall after 0.25 s; then an impulse of 3 m/s
   // to the left, 0.1 s after the contact was seen, sends it back at about 3 m/s

@@ -46,6 +46,34 @@ TEST_CASE("disturbance_draws_are_common_random_numbers") {
   CHECK(draw_disturbances(spec, 0.1, 3)[0].time == small[0].time);
 }
 
+TEST_CASE("execution_noise_is_a_gaussian_force_pulse_per_control_step_on_one_path") {
+  DisturbanceSpec spec;
+  spec.kind = DisturbanceKind::noise;
+  CHECK_THROWS_AS(draw_disturbances(spec, 1.0, 0), RunError);  // needs the episode
+  const auto small = draw_disturbances(spec, 0.1, 2, 400, 0.02);
+  const auto large = draw_disturbances(spec, 3.0, 2, 400, 0.02);
+  REQUIRE(small.size() == 400u);
+  double sum_x = 0.0, sum_xx = 0.0, sum_xy = 0.0;
+  for (std::size_t t = 0; t < small.size(); ++t) {
+    CHECK(small[t].kind == DisturbanceKind::force_pulse);
+    CHECK(small[t].time == doctest::Approx(0.02 * static_cast<double>(t)));
+    CHECK(small[t].duration == 0.02);
+    CHECK(small[t].direction == large[t].direction);  // the same path at every sigma
+    CHECK(large[t].magnitude == doctest::Approx(30.0 * small[t].magnitude));
+    const double fx = large[t].magnitude * std::cos(large[t].direction) / 3.0;
+    const double fy = large[t].magnitude * std::sin(large[t].direction) / 3.0;
+    sum_x += fx;
+    sum_xx += fx * fx;
+    sum_xy += fx * fy;
+  }
+  // components N(0, 1) after dividing by sigma: mean within 4 standard errors of 0 (SE
+  // 1/sqrt(400) = 0.05), variance within 4 SE (sqrt(2/400) = 0.071) of 1, uncorrelated
+  CHECK(std::abs(sum_x / 400.0) < 0.2);
+  CHECK(std::abs(sum_xx / 400.0 - 1.0) < 0.28);
+  CHECK(std::abs(sum_xy / 400.0) < 0.2);
+  CHECK(draw_disturbances(spec, 0.1, 3, 400, 0.02)[0].direction != small[0].direction);
+}
+
 TEST_CASE("wilson_interval_known_answers") {
   // (k, n) = (10, 20): centre 0.5, half-width 1.96 sqrt(0.25/20 + 1.96^2/1600) / (1 + 1.96^2/20)
   const auto [lo, hi] = wilson_interval(10, 20);
@@ -94,6 +122,14 @@ TEST_CASE("the_disturbance_table_is_checked_with_file_line_and_key") {
         std::string::npos);
   CHECK(refusal("[disturbance]\nmagnitudes = [1]\nwindow = [2, 1]\n").find("d.toml:3:") == 0);
   CHECK(refusal("[disturbance]\nmagnitudes = [1]\nsize = 3\n").find("size") != std::string::npos);
+  // execution noise: timing keys have no meaning and are refused where they stand
+  const auto noise = load_disturbance_spec(
+      ExperimentFile::parse("[disturbance]\nkind = \"noise\"\nmagnitudes = [0, 0.1]\n", "d.toml"));
+  REQUIRE(noise.has_value());
+  CHECK(noise->kind == DisturbanceKind::noise);
+  CHECK(refusal("[disturbance]\nkind = \"noise\"\nmagnitudes = [1]\nwindow = [0, 1]\n") ==
+        "d.toml:4: 'window' does not apply to kind \"noise\" (a force with "
+        "N(0, sigma^2) components at every control step)");
 }
 
 }  // namespace peglab

@@ -53,6 +53,7 @@ struct ReportInputs {
   ReportRefinement refinement;
   bool robustness = false;      ///< the suite has [robustness]
   std::string robustness_text;  ///< what pushes, for the report
+  bool robustness_noise = false;  ///< the pushes are execution noise (stability claim)
   std::string figures_note;     ///< empty when the figures were made
   std::string figures_dir;      ///< where the PNGs are, to link those that exist
   double wall_seconds = 0.0;
