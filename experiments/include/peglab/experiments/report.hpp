@@ -51,11 +51,11 @@ struct ReportInputs {
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< (path, sha256) of each loaded
   ReportRefinement refinement;
-  bool robustness = false;      ///< the suite has [robustness]
-  std::string robustness_text;  ///< what pushes, for the report
+  bool robustness = false;        ///< the suite has [robustness]
+  std::string robustness_text;    ///< what pushes, for the report
   bool robustness_noise = false;  ///< the pushes are execution noise (stability claim)
-  std::string figures_note;     ///< empty when the figures were made
-  std::string figures_dir;      ///< where the PNGs are, to link those that exist
+  std::string figures_note;       ///< empty when the figures were made
+  std::string figures_dir;        ///< where the PNGs are, to link those that exist
   double wall_seconds = 0.0;
   int jobs = 1;
 };
