@@ -50,14 +50,13 @@ std::string rollout_problem(const Trajectory& tr, const EpisodeSpec& ep) {
 }  // namespace
 
 int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
-  const TaskEntry& task_entry = catalog.tasks.at(args.task);
-  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  const std::vector<const BackendEntry*> backends =
-      chosen_backends(catalog.backends, args.backends, "check on");
-  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
-  for (const BackendEntry* b : backends)
-    params.backends.emplace_back(b->name, b->default_settings());
-  apply_settings(params, args.sets);
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, args.backends, args.sets, "check on");
+  const TaskEntry& task_entry = *setup.task;
+  const PolicyEntry& policy_entry = *setup.policy;
+  const std::vector<const BackendEntry*>& backends = setup.backends;
+  RunParams& params = setup.params;
 
   fmt::print("check-task {} (origin: {}) with policy {}, seed {}\n", task_entry.name,
              catalog.tasks.origin(task_entry.name), policy_entry.name, args.seed);

@@ -244,14 +244,13 @@ int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
 }
 
 int run_compare(const Catalog& catalog, const CompareArgs& args) {
-  const TaskEntry& task_entry = catalog.tasks.at(args.task);
-  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  const std::vector<const BackendEntry*> backends =
-      chosen_backends(catalog.backends, args.backends, "compare");
-  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
-  for (const BackendEntry* b : backends)
-    params.backends.emplace_back(b->name, b->default_settings());
-  apply_settings(params, args.sets);
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, args.backends, args.sets, "compare");
+  const TaskEntry& task_entry = *setup.task;
+  const PolicyEntry& policy_entry = *setup.policy;
+  const std::vector<const BackendEntry*>& backends = setup.backends;
+  RunParams& params = setup.params;
   const std::unique_ptr<Task> task = task_entry.make(params.task);
   const EpisodeSpec& ep = task->episode();
   std::FILE* out = args.out.empty() ? nullptr : open_for_writing(args.out);

@@ -384,17 +384,15 @@ std::string study_csv(const RefinementStudy& st) {
 }
 
 int run_refine(const Catalog& catalog, const RefineArgs& args) {
-  const TaskEntry& task_entry = catalog.tasks.at(args.task);
-  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  const std::vector<const BackendEntry*> backends =
-      chosen_backends(catalog.backends, args.backends, "refine on");
-  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, args.backends, args.sets, "refine on");
+  const TaskEntry& task_entry = *setup.task;
+  const PolicyEntry& policy_entry = *setup.policy;
+  const std::vector<const BackendEntry*>& backends = setup.backends;
+  RunParams& params = setup.params;
   std::vector<std::string> names;
-  for (const BackendEntry* b : backends) {
-    params.backends.emplace_back(b->name, b->default_settings());
-    names.push_back(b->name);
-  }
-  apply_settings(params, args.sets);
+  for (const BackendEntry* b : backends) names.push_back(b->name);
   if (args.samples > 0 && !(args.perturb > 0.0)) {
     throw InputError("--samples needs --perturb EPS > 0 (the size of the start perturbation)");
   }

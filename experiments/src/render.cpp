@@ -140,14 +140,13 @@ std::string player_page(const Task& task, const std::vector<PlayerRun>& runs,
 }
 
 int run_render(const Catalog& catalog, const RenderArgs& args) {
-  const TaskEntry& task_entry = catalog.tasks.at(args.task);
-  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  const std::vector<const BackendEntry*> backends =
-      chosen_backends(catalog.backends, args.backends, "render");
-  RunParams params{task_entry.default_params(), policy_entry.default_params(), {}};
-  for (const BackendEntry* b : backends)
-    params.backends.emplace_back(b->name, b->default_settings());
-  apply_settings(params, args.sets);
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, args.backends, args.sets, "render");
+  const TaskEntry& task_entry = *setup.task;
+  const PolicyEntry& policy_entry = *setup.policy;
+  const std::vector<const BackendEntry*>& backends = setup.backends;
+  RunParams& params = setup.params;
   std::error_code ec;
   if (std::filesystem::is_directory(args.out, ec)) {
     throw InputError("--out '" + args.out + "' is a folder; give a file name");

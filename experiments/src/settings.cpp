@@ -65,4 +65,22 @@ std::vector<const BackendEntry*> chosen_backends(const Registry<BackendEntry>& r
   return backends;
 }
 
+EpisodeSetup resolve_episode_setup(const Registry<TaskEntry>& tasks,
+                                   const Registry<PolicyEntry>& policies,
+                                   const Registry<BackendEntry>& backends, const std::string& task,
+                                   const std::string& policy,
+                                   const std::vector<std::string>& backend_names,
+                                   const std::vector<std::string>& sets, const std::string& what) {
+  EpisodeSetup setup;
+  setup.task = &tasks.at(task);
+  setup.policy = &policies.at(policy);
+  setup.backends = chosen_backends(backends, backend_names, what);
+  setup.params = RunParams{setup.task->default_params(), setup.policy->default_params(), {}};
+  for (const BackendEntry* b : setup.backends) {
+    setup.params.backends.emplace_back(b->name, b->default_settings());
+  }
+  apply_settings(setup.params, sets);
+  return setup;
+}
+
 }  // namespace peglab

@@ -9,7 +9,9 @@
 
 #include "peglab/core/backend.hpp"
 #include "peglab/core/params.hpp"
+#include "peglab/core/policy.hpp"
 #include "peglab/core/registry.hpp"
+#include "peglab/core/task.hpp"
 
 namespace peglab {
 
@@ -31,5 +33,21 @@ void apply_settings(RunParams& params, const std::vector<std::string>& assignmen
 std::vector<const BackendEntry*> chosen_backends(const Registry<BackendEntry>& registry,
                                                  const std::vector<std::string>& names,
                                                  const std::string& what);
+
+/// What compare, refine, check-task and render resolve before any work: the named task
+/// and policy, the chosen backends (chosen_backends) and all their parameters at their
+/// defaults with the --set assignments applied (InputError as there and apply_settings).
+struct EpisodeSetup {
+  const TaskEntry* task = nullptr;
+  const PolicyEntry* policy = nullptr;
+  std::vector<const BackendEntry*> backends;
+  RunParams params;
+};
+EpisodeSetup resolve_episode_setup(const Registry<TaskEntry>& tasks,
+                                   const Registry<PolicyEntry>& policies,
+                                   const Registry<BackendEntry>& backends, const std::string& task,
+                                   const std::string& policy,
+                                   const std::vector<std::string>& backend_names,
+                                   const std::vector<std::string>& sets, const std::string& what);
 
 }  // namespace peglab
