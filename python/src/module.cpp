@@ -300,7 +300,6 @@ class PyLearner {
  public:
   PyLearner(const PyProblem& problem, std::optional<std::string> name) {
     const LearningProblem& p = problem.problem();
-    LearningProblem chosen = p;
     const LearnerEntry& entry = name ? catalog().learners.at(*name) : p.learner;
     ParamSet params = name && *name != p.learner_name ? entry.default_params() : p.learner_params;
     LearnerSetup setup;
