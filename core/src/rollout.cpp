@@ -175,7 +175,8 @@ void RolloutRunner::set_disturbances(std::vector<Disturbance> disturbances) {
 
 Wrench RolloutRunner::disturbance_at(long long step) const {
   Wrench w{};
-  for (const Scheduled& d : scheduled_) {
+  for (const std::size_t i : active_) {
+    const Scheduled& d = scheduled_[i];
     if (d.start >= 0 && step >= d.start && step < d.start + d.steps) {
       w.fx += d.force.x;
       w.fy += d.force.y;
@@ -184,17 +185,25 @@ Wrench RolloutRunner::disturbance_at(long long step) const {
   return w;
 }
 
-void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out) {
+void RolloutRunner::select_active(long long first, long long end) {
+  active_.clear();  // capacity reserved in start(): no allocation per step
+  for (std::size_t i = 0; i < scheduled_.size(); ++i) {
+    const Scheduled& d = scheduled_[i];
+    if (d.start >= 0 && d.start < end && d.start + d.steps > first) active_.push_back(i);
+  }
+}
+
+void RolloutRunner::run(Policy& policy, RandomStream& rng, Trajectory& out,
+                        const std::function<void(int)>& at_instant) {
   const int width = policy.record_width();
   start(out, width);
   policy.begin_episode(task_.episode());
+  if (at_instant) at_instant(0);
   for (int t = 0; t < task_.episode().horizon; ++t) {
-    double* record = width > 0 ? out.records.data() +
-                                     static_cast<std::size_t>(t) * static_cast<std::size_t>(width)
-                               : nullptr;
-    if (!advance(policy.act(t, out.states[static_cast<std::size_t>(t)], rng, record), out)) {
-      break;
-    }
+    const bool going_on = advance(
+        policy.act(t, out.states[static_cast<std::size_t>(t)], rng, out.record_slot(t)), out);
+    if (at_instant) at_instant(t + 1);
+    if (!going_on) break;
   }
 }
 
@@ -227,6 +236,7 @@ void RolloutRunner::start(Trajectory& out, int record_width) {
     sd.start = d.at_first_contact ? -1 : steps_of(d.time);
     scheduled_.push_back(sd);
   }
+  active_.reserve(scheduled_.size());
   waiting_for_contact_ = std::any_of(disturbances_.begin(), disturbances_.end(),
                                      [](const Disturbance& d) { return d.at_first_contact; });
   observe(0, out);
@@ -267,7 +277,10 @@ bool RolloutRunner::advance(const Action& a, Trajectory& out) {
       world_->step(dt);
     }
   } else {
+    // only the disturbances that act within this control step are looked at per physics
+    // step (execution noise schedules one per control step)
     const long long first = static_cast<long long>(t) * substeps_;
+    select_active(first, first + substeps_);
     for (int k = 0; k < substeps_; ++k) {
       const Wrench push = disturbance_at(first + k);
       world_->apply_wrench(body_, Wrench{w.fx + push.fx, w.fy + push.fy, w.torque});
@@ -281,6 +294,7 @@ bool RolloutRunner::advance(const Action& a, Trajectory& out) {
             scheduled_[i].start = first + k + 1 + steps_of(disturbances_[i].time);
           }
         }
+        select_active(first, first + substeps_);
       }
     }
   }

@@ -187,13 +187,13 @@ EpisodeOutcome run_episode(const Task& task, const PolicyEntry& policy_entry,
 }  // namespace
 
 int run_rollout(const Catalog& catalog, const RolloutArgs& args) {
-  const TaskEntry& task_entry = catalog.tasks.at(args.task);
-  const BackendEntry& backend_entry = catalog.backends.at(args.backend);
-  const PolicyEntry& policy_entry = catalog.policies.at(args.policy);
-  RunParams params{task_entry.default_params(),
-                   policy_entry.default_params(),
-                   {{backend_entry.name, backend_entry.default_settings()}}};
-  apply_settings(params, args.sets);
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, {args.backend}, args.sets, "run on");
+  const TaskEntry& task_entry = *setup.task;
+  const BackendEntry& backend_entry = *setup.backends.front();
+  const PolicyEntry& policy_entry = *setup.policy;
+  RunParams& params = setup.params;
 
   const std::unique_ptr<Task> task = task_entry.make(params.task);
   std::FILE* out = args.out.empty() ? nullptr : open_for_writing(args.out);

@@ -317,20 +317,37 @@ ProblemRollouts::ProblemRollouts(const LearningProblem& problem, std::unique_ptr
                                  int substeps)
     : problem_(problem), runner_(std::move(world), *problem.task, substeps) {}
 
+namespace {
+
+// The problem's two policies with parameters theta (without exploration when noise_free):
+// by value, so that ProblemRollouts keeps each on the stack and its sample function sees
+// the concrete type
+DmpPolicy problem_dmp(const LearningProblem& problem, const Eigen::VectorXd& theta,
+                      bool noise_free) {
+  DmpConfig c = problem.dmp;
+  if (noise_free) c.exploration = Exploration::none;
+  DmpPolicy policy(c);
+  set_dmp_parameters(policy, problem.dofs, theta);
+  return policy;
+}
+
+LinearGaussianPolicy problem_linear(const LearningProblem& problem, const Eigen::VectorXd& theta,
+                                    bool noise_free) {
+  LinearGaussianConfig c = problem.linear;
+  if (noise_free) c.variance.setZero();
+  LinearGaussianPolicy policy(c);
+  policy.set_parameters(theta);
+  return policy;
+}
+
+}  // namespace
+
 std::unique_ptr<Policy> make_problem_policy(const LearningProblem& problem,
                                             const Eigen::VectorXd& theta, bool noise_free) {
   if (problem.policy_name == "dmp") {
-    DmpConfig c = problem.dmp;
-    if (noise_free) c.exploration = Exploration::none;
-    auto policy = std::make_unique<DmpPolicy>(c);
-    set_dmp_parameters(*policy, problem.dofs, theta);
-    return policy;
+    return std::make_unique<DmpPolicy>(problem_dmp(problem, theta, noise_free));
   }
-  LinearGaussianConfig c = problem.linear;
-  if (noise_free) c.variance.setZero();
-  auto policy = std::make_unique<LinearGaussianPolicy>(c);
-  policy->set_parameters(theta);
-  return policy;
+  return std::make_unique<LinearGaussianPolicy>(problem_linear(problem, theta, noise_free));
 }
 
 RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey& key,
@@ -338,18 +355,12 @@ RolloutSample ProblemRollouts::run(const Eigen::VectorXd& theta, const StreamKey
   RandomStream rng(key);
   const State& goal = problem_.task->episode().goal;
   if (problem_.policy_name == "dmp") {
-    DmpConfig c = problem_.dmp;
-    if (noise_free) c.exploration = Exploration::none;
-    DmpPolicy policy(c);
-    set_dmp_parameters(policy, problem_.dofs, theta);
+    DmpPolicy policy = problem_dmp(problem_, theta, noise_free);
     runner_.run(policy, rng, trajectory_);
     return dmp_sample(policy, trajectory_, goal, problem_.cost,
                       declared_state_costs(*problem_.task, trajectory_));
   }
-  LinearGaussianConfig c = problem_.linear;
-  if (noise_free) c.variance.setZero();
-  LinearGaussianPolicy policy(c);
-  policy.set_parameters(theta);
+  LinearGaussianPolicy policy = problem_linear(problem_, theta, noise_free);
   runner_.run(policy, rng, trajectory_);
   return linear_gaussian_sample(policy, trajectory_, goal,
                                 declared_state_costs(*problem_.task, trajectory_));

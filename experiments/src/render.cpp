@@ -39,36 +39,27 @@ std::string quoted(const std::string& text) {
 }
 
 // One panel's episode: every body's pose at each instant and the contacts after each
-// control step, run with the same runner loop as `peglab rollout` (start/advance)
+// control step, run with the same runner loop as `peglab rollout`
 std::string engine_json(const Task& task, const PlayerRun& run, std::uint64_t seed,
                         std::size_t body_count) {
   RolloutRunner runner(run.make_world(), task);
   const std::unique_ptr<Policy> policy = run.make_policy();
   RandomStream rng(StreamKey{seed, 0, 0, 0});
   Trajectory tr;
-  const int width = policy->record_width();
-  runner.start(tr, width);
-  policy->begin_episode(task.episode());
   World& world = runner.world();
   std::vector<ContactPoint> points;
   std::string frames = "[", contacts = "[[]";
-  const auto add_frame = [&] {
-    frames += frames.size() > 1 ? ",[" : "[";
+  // the rollout's own loop; at each instant every body, after each control step (t > 0)
+  // also the contact points
+  runner.run(*policy, rng, tr, [&](int t) {
+    frames += t > 0 ? ",[" : "[";
     for (std::size_t i = 0; i < body_count; ++i) {
       const Pose p = world.pose(BodyId{static_cast<std::uint32_t>(i)});
       frames +=
           fmt::format("{}{},{},{}", i > 0 ? "," : "", number(p.x), number(p.y), number(p.theta));
     }
     frames += "]";
-  };
-  add_frame();
-  for (int t = 0; t < task.episode().horizon; ++t) {
-    double* record = width > 0 ? tr.records.data() +
-                                     static_cast<std::size_t>(t) * static_cast<std::size_t>(width)
-                               : nullptr;
-    const bool going_on =
-        runner.advance(policy->act(t, tr.states[static_cast<std::size_t>(t)], rng, record), tr);
-    add_frame();
+    if (t == 0) return;
     world.contacts(points);
     contacts += ",[";
     for (std::size_t k = 0; k < points.size(); ++k) {
@@ -77,8 +68,7 @@ std::string engine_json(const Task& task, const PlayerRun& run, std::uint64_t se
                               number(c.point.y), number(c.normal.x), number(c.normal.y));
     }
     contacts += "]";
-    if (!going_on) break;
-  }
+  });
   frames += "]";
   contacts += "]";
   const bool success = !tr.diverged && task.success(tr);

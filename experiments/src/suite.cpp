@@ -658,6 +658,14 @@ Unit arrow_unit(const Catalog& catalog, const LandscapeSpec& l, const std::strin
   return u;
 }
 
+// The learning group whose learned policy Fig. 1 and the report's player show, if any
+const LearningGroup* filmstrip_group(const SuiteSpec& spec) {
+  for (const LearningGroup& g : spec.groups) {
+    if (g.name == spec.filmstrip_group) return &g;
+  }
+  return nullptr;
+}
+
 // The learned theta of a finished learning run and whether it learned the task, for the
 // runs that evaluate learned policies (transfer, robustness; `who` names them in errors)
 std::pair<Eigen::VectorXd, bool> learned_run(const ResultStore& store, const std::string& group,
@@ -1084,11 +1092,9 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
   store.export_csv(
       "SELECT backend, step, x, y, theta, diverged FROM filmstrip ORDER BY backend, step",
       (csv / "filmstrip.csv").string());
-  const LearningGroup* film = nullptr;
-  for (const LearningGroup& g : spec.groups) {
-    if (g.name == spec.filmstrip_group) film = &g;
+  if (const LearningGroup* film = filmstrip_group(spec)) {
+    write_geometry(*film->base.task, (csv / "geometry.csv").string());
   }
-  if (film != nullptr) write_geometry(*film->base.task, (csv / "geometry.csv").string());
 }
 
 // players/learned.html: on each engine the policy Fig. 1 draws (its own learned one),
@@ -1096,31 +1102,27 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
 // learned the filmstrip group's task
 std::string write_learned_player(const Catalog& catalog, const SuiteSpec& spec,
                                  const ResultStore& store, const fs::path& out) {
-  const LearningGroup* film = nullptr;
-  for (const LearningGroup& g : spec.groups) {
-    if (g.name == spec.filmstrip_group) film = &g;
-  }
+  const LearningGroup* film = filmstrip_group(spec);
   if (film == nullptr) return "";
-  std::vector<LearningProblem> problems;  // kept alive while the page is made
-  std::vector<FilmstripRun> chosen;
-  std::vector<std::string> engines;
+  struct Panel {
+    std::string backend;
+    FilmstripRun run;
+    LearningProblem problem;
+  };
+  std::vector<Panel> panels;  // kept alive while the page is made
   for (const std::string& backend : spec.backends) {
     FilmstripRun r = filmstrip_run(store, film->name, backend);
     if (r.learner.empty()) continue;
-    problems.push_back(with_learner(film->base, *film->experiment, r.learner));
-    chosen.push_back(std::move(r));
-    engines.push_back(backend);
+    LearningProblem problem = with_learner(film->base, *film->experiment, r.learner);
+    panels.push_back({backend, std::move(r), std::move(problem)});
   }
-  if (engines.empty()) return "";
+  if (panels.empty()) return "";
   std::vector<PlayerRun> runs;
-  for (std::size_t i = 0; i < engines.size(); ++i) {
-    const LearningProblem& problem = problems[i];
-    const BackendEntry& backend = catalog.backends.at(engines[i]);
-    const Eigen::VectorXd theta = chosen[i].theta;
-    runs.push_back(
-        {fmt::format("{} ({}, seed {})", engines[i], chosen[i].learner, chosen[i].seed),
-         [&problem, &backend] { return backend.create(problem.settings_for(backend.name)); },
-         [&problem, theta] { return make_problem_policy(problem, theta, true); }});
+  for (const Panel& p : panels) {
+    const BackendEntry& backend = catalog.backends.at(p.backend);
+    runs.push_back({fmt::format("{} ({}, seed {})", p.backend, p.run.learner, p.run.seed),
+                    [&p, &backend] { return backend.create(p.problem.settings_for(backend.name)); },
+                    [&p] { return make_problem_policy(p.problem, p.run.theta, true); }});
   }
   const std::string page =
       player_page(*film->base.task, runs,

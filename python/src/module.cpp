@@ -168,13 +168,14 @@ py::dict trajectory_dict(const Trajectory& tr, const Task& task,
 // peglab rollout's episode: the same parameters, settings, world, policy and stream
 py::dict rollout(const std::string& task_name, const std::string& backend_name,
                  const std::string& policy_name, std::uint64_t seed, const py::dict& sets) {
-  const TaskEntry& task_entry = catalog().tasks.at(task_name);
-  const BackendEntry& backend_entry = catalog().backends.at(backend_name);
-  const PolicyEntry& policy_entry = catalog().policies.at(policy_name);
-  RunParams params{task_entry.default_params(),
-                   policy_entry.default_params(),
-                   {{backend_entry.name, backend_entry.default_settings()}}};
-  apply_settings(params, assignments(sets));
+  // the setup `peglab rollout` makes (the same lookups, defaults and assignments)
+  EpisodeSetup setup =
+      resolve_episode_setup(catalog().tasks, catalog().policies, catalog().backends, task_name,
+                            policy_name, {backend_name}, assignments(sets), "run on");
+  const TaskEntry& task_entry = *setup.task;
+  const BackendEntry& backend_entry = *setup.backends.front();
+  const PolicyEntry& policy_entry = *setup.policy;
+  const RunParams& params = setup.params;
   const std::unique_ptr<Task> task = task_entry.make(params.task);
   Trajectory tr;
   std::vector<std::string> names;

@@ -3,6 +3,7 @@
 // observe, act, hold the wrench over the physics substeps. Buffers are reused from one
 // run to the next, so the per-step loop does not allocate.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,8 +52,11 @@ class RolloutRunner {
   RolloutRunner(std::unique_ptr<World> world, const Task& task, int substeps = 0);
 
   /// Runs one episode from the task's initial state into out (buffers reused):
-  /// start(), then advance() with the policy's action at each control step.
-  void run(Policy& policy, RandomStream& rng, Trajectory& out);
+  /// start(), then advance() with the policy's action at each control step; at_instant
+  /// (may be empty) is called with t = 0 after the reset and t + 1 after control step t,
+  /// the world then at instant t (the rollout player reads every body and contact there).
+  void run(Policy& policy, RandomStream& rng, Trajectory& out,
+           const std::function<void(int)>& at_instant = {});
 
   /// Step by step, for a caller that chooses the actions itself (the Python gym
   /// environment): start() resets the world and records s_0 into out (records sized for
@@ -95,10 +99,12 @@ class RolloutRunner {
     Vec2 force{};
   };
   std::vector<Scheduled> scheduled_;
+  std::vector<std::size_t> active_;  // of scheduled_, those acting in this control step
   bool waiting_for_contact_ = false;
   bool ended_ = true;
-  Wrench disturbance_at(long long step) const;
-  long long steps_of(double seconds) const;  // rounded to whole physics steps
+  Wrench disturbance_at(long long step) const;         // sum of the active ones at a physics step
+  void select_active(long long first, long long end);  // physics steps [first, end)
+  long long steps_of(double seconds) const;            // rounded to whole physics steps
   // the recorded states of instant t into out, and their observation; false if any of
   // them (or the observation) left the divergence box
   bool observe(std::size_t t, Trajectory& out);

@@ -32,6 +32,12 @@ struct Trajectory {
     return bodies[static_cast<std::size_t>(t) * static_cast<std::size_t>(body_count) +
                   static_cast<std::size_t>(i)];
   }
+  /// Where a policy writes step's record: null when record_width is 0 (Policy::act).
+  double* record_slot(int step) {
+    return record_width > 0 ? records.data() + static_cast<std::size_t>(step) *
+                                                   static_cast<std::size_t>(record_width)
+                            : nullptr;
+  }
   const double* record(int step) const {
     return records.data() + static_cast<std::size_t>(step) * static_cast<std::size_t>(record_width);
   }

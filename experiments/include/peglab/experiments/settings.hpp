@@ -34,7 +34,8 @@ std::vector<const BackendEntry*> chosen_backends(const Registry<BackendEntry>& r
                                                  const std::vector<std::string>& names,
                                                  const std::string& what);
 
-/// What compare, refine, check-task and render resolve before any work: the named task
+/// What rollout, compare, refine, check-task and render (and Python's peglab.rollout)
+/// resolve before any work: the named task
 /// and policy, the chosen backends (chosen_backends) and all their parameters at their
 /// defaults with the --set assignments applied (InputError as there and apply_settings).
 struct EpisodeSetup {
