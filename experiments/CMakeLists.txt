@@ -9,7 +9,8 @@ find_package(SQLite3 REQUIRED)
 add_library(peglab_experiments SHARED
   src/catalog.cpp src/settings.cpp src/experiment_file.cpp src/learning.cpp src/learn.cpp
   src/store.cpp src/report.cpp src/suite.cpp src/refine.cpp src/process.cpp src/plugins.cpp
-  src/check_task.cpp src/robustness.cpp src/render.cpp src/commands.cpp)
+  src/check_task.cpp src/robustness.cpp src/render.cpp src/commands.cpp
+  src/distributed_suite.cpp)
 add_library(peglab::experiments ALIAS peglab_experiments)
 target_link_libraries(peglab_experiments
   PUBLIC peglab::core peglab::policies peglab::learners peglab::plugin

@@ -64,6 +64,16 @@ add_test(NAME cli_plugins
 add_test(NAME cli_shard_merge
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.sh $<TARGET_FILE:peglab>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shard_out)
+# MPI (issue 13): one process == mpirun -n 3 == 3 shards merged, byte for byte; a worker
+# killed and resumed; errors once from rank 0. Skipped (77) where MPI was configured out.
+set(_mpiexec "")
+if(PEGLAB_MPI_BUILT)
+  set(_mpiexec ${PEGLAB_MPIEXEC})
+endif()
+add_test(NAME cli_mpi
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:peglab>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out "${_mpiexec}")
+set_tests_properties(cli_mpi PROPERTIES SKIP_RETURN_CODE 77)
 # The installed package: cmake --install into a scratch prefix, the example plugin built
 # against it with find_package(peglab), loaded by the installed peglab.
 add_test(NAME installed_package

@@ -14,11 +14,13 @@
 #include <filesystem>
 #include <limits>
 
+#include "distributed_suite.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/experiments/check_task.hpp"
 #include "peglab/experiments/learn.hpp"
 #include "peglab/experiments/learning.hpp"
+#include "peglab/experiments/messenger.hpp"
 #include "peglab/experiments/plugins.hpp"
 #include "peglab/experiments/refine.hpp"
 #include "peglab/experiments/render.hpp"
@@ -342,7 +344,7 @@ void print_list(const Catalog& catalog, bool with_params) {
   }
 }
 
-int run_cli(int argc, char** argv, Catalog& catalog) {
+int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger) {
   CLI::App app{"peglab: model-free policy search on planar contact tasks, on swappable engines"};
   app.require_subcommand(1);
   std::vector<std::string> plugin_paths;
@@ -552,6 +554,22 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     return 2;
   }
 
+  // started by mpirun/srun with more than one process: only a suite is shared out; rank 0
+  // speaks for all (a worker's errors reach it as messages)
+  const bool distributed = messenger != nullptr && messenger->size() > 1;
+  const bool worker = distributed && messenger->rank() != 0;
+  if (distributed && (!suite->parsed() || suite_args.check)) {
+    if (suite->parsed()) return worker ? 0 : run_suite(catalog, suite_args);  // --check
+    if (!worker) {
+      fmt::print(stderr,
+                 "peglab: error: started by an MPI launcher with {} processes: only `peglab "
+                 "suite` runs over MPI; start `peglab {}` without mpirun/srun\n",
+                 messenger->size(), app.get_subcommands().front()->get_name());
+    }
+    return 2;
+  }
+  if (distributed) suite_args.messenger = messenger;
+
   try {
     // every plugin before any name is looked up: an entry's address is fixed from here on
     for (const std::string& path : plugin_paths) load_plugin(catalog, path, "--plugin");
@@ -561,7 +579,16 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     if (learn->parsed()) load_experiment_plugins(catalog, learn_args.experiment, learn_args.sets);
     if (robust->parsed())
       load_experiment_plugins(catalog, robust_args.experiment, robust_args.sets);
-    if (suite->parsed()) load_suite_plugins(catalog, suite_args.file);
+    if (suite->parsed()) {
+      try {
+        load_suite_plugins(catalog, suite_args.file);
+      } catch (const std::exception& e) {
+        if (!worker) throw;
+        // the worker tells the coordinator, which ends the run with the message
+        suite_args.worker_failure = e.what();
+        suite_args.worker_failure_is_input = dynamic_cast<const InputError*>(&e) != nullptr;
+      }
+    }
     if (!shard_text.empty()) {
       const auto slash = shard_text.find('/');
       suite_args.shard_index = std::stoi(shard_text.substr(0, slash));
@@ -581,9 +608,11 @@ int run_cli(int argc, char** argv, Catalog& catalog) {
     if (suite->parsed()) return run_suite(catalog, suite_args);
     if (merge->parsed()) return run_merge(catalog, merge_args);
   } catch (const InputError& e) {
+    if (distributed) suite_detail::stop_workers(*messenger);
     fmt::print(stderr, "peglab: error: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {
+    if (distributed) suite_detail::stop_workers(*messenger);
     fmt::print(stderr, "peglab: failed: {}\n", e.what());
     return 1;
   }

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -22,7 +23,8 @@ namespace {
 // The tables every suite writes; column order is the order rows are given in.
 constexpr const char* kSchema = R"(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);
-CREATE TABLE IF NOT EXISTS runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT);
+CREATE TABLE IF NOT EXISTS runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT, unit_id TEXT,
+  seconds REAL);
 CREATE TABLE IF NOT EXISTS learning_runs(key TEXT PRIMARY KEY, grp TEXT, policy TEXT,
   backend TEXT, learner TEXT, seed INTEGER, learned INTEGER, rollouts_to_success INTEGER,
   iterations INTEGER, final_noise_free_cost REAL, theta TEXT);
@@ -117,6 +119,50 @@ ResultStore::ResultStore(const std::string& path) : impl_(std::make_unique<Impl>
   // durable commits: a run marked finished survives a crash or a power cut
   exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
   exec(kSchema);
+  add_run_identity_columns();
+}
+
+ResultStore::ResultStore(InMemory) : impl_(std::make_unique<Impl>()) {
+  impl_->path = "(a copy of the coordinator's store)";
+  if (sqlite3_open(":memory:", &impl_->db) != SQLITE_OK) {
+    throw RunError("cannot open an in-memory results store");
+  }
+}
+
+void ResultStore::add_run_identity_columns() {
+  // stores made before peglab 0.4 lack the unit id and duration of each run
+  bool has_id = false;
+  for (const auto& column : query("PRAGMA table_info(runs)")) has_id |= column[1] == "unit_id";
+  if (!has_id)
+    exec("ALTER TABLE runs ADD COLUMN unit_id TEXT; ALTER TABLE runs ADD COLUMN seconds REAL;");
+}
+
+std::string ResultStore::snapshot() const {
+  sqlite3_int64 size = 0;
+  unsigned char* bytes = sqlite3_serialize(impl_->db, "main", &size, 0);
+  if (bytes == nullptr) throw RunError("results store '" + impl_->path + "': cannot copy it");
+  std::string out(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(size));
+  sqlite3_free(bytes);
+  return out;
+}
+
+std::unique_ptr<ResultStore> ResultStore::from_snapshot(const std::string& bytes) {
+  std::unique_ptr<ResultStore> store(new ResultStore(InMemory{}));
+  auto* copy = static_cast<unsigned char*>(sqlite3_malloc64(bytes.size()));
+  if (copy == nullptr) throw RunError("out of memory copying a results store");
+  std::memcpy(copy, bytes.data(), bytes.size());
+  // bytes 18-19 of the header say "write-ahead log" (2) for the file's store; an
+  // in-memory copy has no log, so mark it a rollback-journal database (1)
+  if (bytes.size() > 19 && copy[18] == 2) copy[18] = copy[19] = 1;
+  if (sqlite3_deserialize(store->impl_->db, "main", copy, static_cast<sqlite3_int64>(bytes.size()),
+                          static_cast<sqlite3_int64>(bytes.size()),
+                          SQLITE_DESERIALIZE_FREEONCLOSE | SQLITE_DESERIALIZE_RESIZEABLE) !=
+      SQLITE_OK) {
+    throw RunError("cannot read a copy of the results store: " +
+                   std::string(sqlite3_errmsg(store->impl_->db)));
+  }
+  store->query("SELECT count(*) FROM runs");  // fails here, not later, if the copy is bad
+  return store;
 }
 
 ResultStore::~ResultStore() { sqlite3_close(impl_->db); }
@@ -185,7 +231,8 @@ std::set<std::string> ResultStore::finished() const {
 }
 
 void ResultStore::commit_run(const std::string& key, const std::string& kind,
-                             const std::vector<StoreRows>& tables) {
+                             const std::vector<StoreRows>& tables, const std::string& unit_id,
+                             double seconds) {
   exec("BEGIN IMMEDIATE");
   try {
     for (const StoreRows& t : tables) {
@@ -220,10 +267,20 @@ void ResultStore::commit_run(const std::string& key, const std::string& kind,
       sqlite3_finalize(stmt);
     }
     sqlite3_stmt* mark = nullptr;
-    sqlite3_prepare_v2(impl_->db, "INSERT INTO runs VALUES(?, ?, datetime('now'))", -1, &mark,
+    sqlite3_prepare_v2(impl_->db, "INSERT INTO runs VALUES(?, ?, datetime('now'), ?, ?)", -1, &mark,
                        nullptr);
     sqlite3_bind_text(mark, 1, key.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(mark, 2, kind.c_str(), -1, SQLITE_TRANSIENT);
+    if (unit_id.empty()) {
+      sqlite3_bind_null(mark, 3);
+    } else {
+      sqlite3_bind_text(mark, 3, unit_id.c_str(), -1, SQLITE_TRANSIENT);
+    }
+    if (std::isfinite(seconds)) {
+      sqlite3_bind_double(mark, 4, seconds);
+    } else {
+      sqlite3_bind_null(mark, 4);
+    }
     const int rc = sqlite3_step(mark);
     sqlite3_finalize(mark);
     if (rc != SQLITE_DONE)
@@ -292,8 +349,21 @@ void ResultStore::merge_from(const std::string& path) {
       }
       exec(fmt::format("INSERT OR IGNORE INTO main.{} SELECT * FROM shard.{}", table, table));
     }
-    // the finished marks, kept as the first store wrote them
-    exec("INSERT OR IGNORE INTO main.runs SELECT * FROM shard.runs");
+    // one unit id (a digest of what determines the run's result) for one run key
+    const auto other_id = query(
+        "SELECT d.key FROM shard.runs AS d JOIN main.runs AS m ON m.key = d.key WHERE "
+        "d.unit_id IS NOT NULL AND m.unit_id IS NOT NULL AND d.unit_id != m.unit_id LIMIT 1");
+    if (!other_id.empty()) {
+      throw InputError(fmt::format(
+          "'{}' and the stores merged before it hold run '{}' under two different unit ids: "
+          "they were made from different inputs",
+          path, other_id.front().front()));
+    }
+    // the finished marks, kept as the first store wrote them (columns named: a store
+    // from before peglab 0.4 gained unit_id and seconds at the end when it was opened)
+    exec(
+        "INSERT OR IGNORE INTO main.runs(key, kind, finished_at, unit_id, seconds) SELECT key, "
+        "kind, finished_at, unit_id, seconds FROM shard.runs");
     exec("COMMIT");
   } catch (...) {
     sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "distributed_suite.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/core/scene_recorder.hpp"
 #include "peglab/core/thread_annotations.hpp"
@@ -31,72 +32,14 @@
 #include "peglab/experiments/robustness.hpp"
 #include "peglab/experiments/store.hpp"
 #include "peglab/plugin/loader.hpp"
+#include "suite_plan.hpp"
 
 namespace peglab {
-namespace {
+namespace suite_detail {
 
 namespace fs = std::filesystem;
 
 // ---- the suite file ------------------------------------------------------------------
-
-struct LearningGroup {
-  std::string name;             ///< [learning.<name>]
-  std::string experiment_path;  ///< resolved against the suite file's folder
-  std::vector<std::string> learners;
-  std::vector<std::string> sets;  ///< "table.key=value" applied to the experiment file
-  std::shared_ptr<ExperimentFile> experiment;
-  LearningProblem base;  ///< as the experiment file says, before backend/learner/seed
-};
-
-struct LandscapeSpec {
-  bool enabled = false;
-  std::string experiment_path;
-  std::shared_ptr<ExperimentFile> experiment;
-  LearningProblem base;
-  double y_min = -2.0, y_max = 4.0, theta_min = -2.0, theta_max = 2.0;
-  double granularity = 0.2;        ///< value-function grid (Table 1)
-  double arrow_granularity = 0.5;  ///< arrow roots
-  int arrow_rollouts = 30;         ///< rollouts per arrow (Figs. 2-4)
-  double arrow_variance = 0.001;   ///< erratum 3: arrows need noise; Fig. 5's value
-  std::vector<std::string> arrow_learners{"fd", "reinforce", "pi2"};
-};
-
-// The refinement study of a suite: episodes refined over a ladder of physics steps on
-// every engine (refine.hpp), and the landscape, the transfer and the learned policies
-// rerun at a finer reference step.
-struct RefinementSpec {
-  bool enabled = false;
-  std::string experiment_path;
-  std::shared_ptr<ExperimentFile> experiment;
-  LearningProblem base;
-  RefinementSettings settings;
-  std::vector<Eigen::VectorXd> points;  ///< parameter vectors of the experiment's policy
-  int reference_substeps = 0;           ///< the finer step the landscape and transfer rerun at
-  std::vector<int> landscape_substeps;  ///< every step the value grid is run at besides its own
-  int probe_samples = 0;                ///< perturbed reruns of landscape points near a change
-};
-
-struct SuiteSpec {
-  std::string path;
-  std::string text;  ///< the file's bytes, kept in the store: --resume must match them
-  std::string description;
-  std::vector<std::string> backends;
-  std::vector<std::uint64_t> seeds;
-  std::vector<LearningGroup> groups;
-  LandscapeSpec landscape;
-  RefinementSpec refinement;
-  int filmstrip_frames = 8;
-  std::string filmstrip_group;  ///< learning group whose learned policy is drawn
-  /// every input that determines results, as (what it is, its canonical text): the suite
-  /// file, and each experiment file as a group, the landscape or the refinement uses it
-  std::vector<std::pair<std::string, std::string>> inputs;
-  /// every plugin the catalog loaded (--plugin, PEGLAB_PLUGIN_PATH, files' plugins keys)
-  std::vector<PluginRecord> plugins;
-  /// [robustness]: the learned policies of these groups under the pushes of `pushes`
-  bool robustness = false;
-  std::vector<std::string> robustness_groups;
-  DisturbanceSpec pushes;
-};
 
 std::string read_text(const std::string& path) {
   std::error_code ec;
@@ -486,12 +429,6 @@ double controlled_half_length(const Task& task) {
 
 std::atomic<bool> g_stop{false};
 extern "C" void request_stop(int) { g_stop.store(true); }
-
-struct Unit {
-  std::string key;
-  std::string kind;
-  std::function<std::vector<StoreRows>()> run;  ///< empty result + g_stop: interrupted
-};
 
 std::string join_theta(const Eigen::VectorXd& theta) {
   std::string out;
@@ -965,6 +902,22 @@ std::string clock_text(double seconds) {
   return fmt::format("{:02}:{:02}", s / 60, s % 60);
 }
 
+void print_progress(long done, long total, const std::string& key, const std::string& phase,
+                    std::chrono::steady_clock::time_point start, const std::string& where) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double remaining = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+  // under MPI, rank 0's stdout is a pseudo-terminal of the launcher even when the job's
+  // output goes to a file: one line per run there
+  if (where.empty() && isatty(STDOUT_FILENO) != 0) {
+    fmt::print("\r[{}/{}] {} elapsed, ~{} remaining ({})   ", done, total, clock_text(elapsed),
+               clock_text(remaining), phase);
+  } else {
+    fmt::print("[{}/{}] {} ({} elapsed{})\n", done, total, key, clock_text(elapsed), where);
+  }
+  std::fflush(stdout);  // a log file shows each finished run as it finishes
+}
+
 // Runs units in parallel, committing each as it finishes. Returns false if stopped.
 bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std::string& phase,
                long& done, long total, std::chrono::steady_clock::time_point start) {
@@ -976,7 +929,6 @@ bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std
   }();
   static long committed_here = 0;
   std::mutex commit_mutex;
-  const bool tty = isatty(STDOUT_FILENO) != 0;
   std::exception_ptr failure;
   tbb::task_arena arena(jobs);
   arena.execute([&] {
@@ -986,6 +938,7 @@ bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
             if (g_stop.load()) return;
             std::vector<StoreRows> rows;
+            const auto began = std::chrono::steady_clock::now();
             try {
               rows = units[i].run();
             } catch (...) {
@@ -995,30 +948,21 @@ bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std
               return;
             }
             if (g_stop.load() && rows.empty()) return;  // interrupted inside the unit
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
             std::lock_guard<std::mutex> lock(commit_mutex);
-            store.commit_run(units[i].key, units[i].kind, rows);
+            store.commit_run(units[i].key, units[i].kind, rows, units[i].id, seconds);
             ++done;
             if (kill_after > 0 && ++committed_here >= kill_after) {
               std::raise(SIGKILL);  // test hook: die as `kill -9` would, mid-suite
             }
-            const double elapsed =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const double remaining = elapsed / static_cast<double>(done) * (total - done);
-            if (tty) {
-              fmt::print("\r[{}/{}] {} elapsed, ~{} remaining ({})   ", done, total,
-                         clock_text(elapsed), clock_text(remaining), phase);
-              std::fflush(stdout);
-            } else {
-              fmt::print("[{}/{}] {} ({} elapsed)\n", done, total, units[i].key,
-                         clock_text(elapsed));
-              std::fflush(stdout);  // a log file shows each finished run as it finishes
-            }
+            print_progress(done, total, units[i].key, phase, start, "");
           }
           tsan_release(&units);
         });
   });
   tsan_acquire(&units);  // the join above, made visible to ThreadSanitizer
-  if (tty) fmt::print("\n");
+  if (isatty(STDOUT_FILENO) != 0) fmt::print("\n");
   if (failure) std::rethrow_exception(failure);
   return !g_stop.load();
 }
@@ -1222,10 +1166,192 @@ void check_same_inputs(const ResultStore& store, const SuiteSpec& spec, const st
   }
 }
 
+// ---- the plan: every unit of a suite, with its id and expected cost -----------------------
+
+std::string suite_digest(const SuiteSpec& spec) {
+  std::string text = "peglab " PEGLAB_VERSION "\n";
+  for (const auto& [name, canonical] : spec.inputs) {
+    text += fmt::format("input {}\n{}\n{}\n", name, canonical.size(), canonical);
+  }
+  for (const PluginRecord& p : spec.plugins) text += "plugin " + p.path + " " + p.sha256 + "\n";
+  return sha256_of_text(text);
+}
+
+namespace {
+
+// Physics steps of one episode of a problem's task
+double episode_cost(const LearningProblem& problem, int substeps = 0) {
+  const EpisodeSpec& e = problem.task->episode();
+  return static_cast<double>(e.horizon) * (substeps > 0 ? substeps : e.substeps);
+}
+
+// Rollouts per iteration of a learner, from its parameters (a rough count for the queue's
+// order, not a result)
+double rollouts_per_iteration(const LearningProblem& problem) {
+  const ParamSet& q = problem.learner_params;
+  if (q.has("batch_size")) return q.integer("batch_size");
+  if (q.has("perturbation_count")) {
+    const double directions =
+        std::max(q.integer("perturbation_count"), static_cast<int>(problem.initial.size()));
+    return directions * (q.has("rollouts_per_estimate") ? q.integer("rollouts_per_estimate") : 1);
+  }
+  return 10.0;
+}
+
+void identify(std::vector<Unit>& units, const std::string& digest) {
+  for (Unit& u : units) u.id = sha256_of_text(digest + "\n" + u.key);
+}
+
 }  // namespace
 
+std::vector<Unit> plan_independent(const Catalog& catalog, const SuiteSpec& spec) {
+  std::vector<Unit> units;
+  for (const LearningGroup& g : spec.groups) {
+    for (const std::string& backend : spec.backends) {
+      for (const std::string& learner : g.learners) {
+        const LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+        const double cost =
+            problem.max_iterations * rollouts_per_iteration(problem) * episode_cost(problem);
+        for (std::uint64_t seed : spec.seeds) {
+          units.push_back(learning_unit(catalog, g, backend, learner, seed));
+          units.back().expected_cost = cost;
+        }
+      }
+    }
+  }
+  if (spec.refinement.enabled) {
+    double ladder = 0.0;
+    for (const int n : spec.refinement.settings.substeps) ladder += n;
+    const double per_point = static_cast<double>(spec.backends.size()) * ladder *
+                             episode_cost(spec.refinement.base, 1) *
+                             (1 + spec.refinement.settings.samples);
+    for (std::size_t i = 0; i < spec.refinement.points.size(); ++i) {
+      units.push_back(refine_unit(catalog, spec, i));
+      units.back().expected_cost = per_point;
+    }
+  }
+  if (spec.landscape.enabled) {
+    const LandscapeSpec& l = spec.landscape;
+    const double points = static_cast<double>(grid(l.y_min, l.y_max, l.granularity).size() *
+                                              grid(l.theta_min, l.theta_max, l.granularity).size());
+    const double arrows =
+        static_cast<double>(grid(l.y_min, l.y_max, l.arrow_granularity).size() *
+                            grid(l.theta_min, l.theta_max, l.arrow_granularity).size());
+    for (const std::string& backend : spec.backends) {
+      units.push_back(landscape_unit(catalog, l, backend, 0, "production"));
+      units.back().expected_cost = points * episode_cost(l.base);
+      if (spec.refinement.enabled) {
+        for (const int n : spec.refinement.landscape_substeps) {
+          units.push_back(
+              landscape_unit(catalog, l, backend, n,
+                             n == spec.refinement.reference_substeps ? "reference" : "ladder"));
+          units.back().expected_cost = points * episode_cost(l.base, n);
+        }
+      }
+      for (const std::string& learner : l.arrow_learners) {
+        units.push_back(arrow_unit(catalog, l, backend, learner, spec.seeds.front()));
+        units.back().expected_cost = arrows * l.arrow_rollouts * episode_cost(l.base);
+      }
+    }
+  }
+  identify(units, suite_digest(spec));
+  return units;
+}
+
+namespace {
+bool probing(const SuiteSpec& spec) {
+  return spec.landscape.enabled && spec.refinement.enabled && spec.refinement.probe_samples > 0;
+}
+bool robust(const SuiteSpec& spec, const LearningGroup& g) {
+  return spec.robustness &&
+         std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) > 0;
+}
+}  // namespace
+
+long dependent_count(const SuiteSpec& spec) {
+  long n = 0;
+  for (const LearningGroup& g : spec.groups) {
+    const long runs =
+        static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
+    n += runs + (robust(spec, g) ? runs : 0);
+  }
+  n += probing(spec) ? static_cast<long>(spec.backends.size()) : 0;
+  return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
+}
+
+std::vector<Unit> plan_dependent(const Catalog& catalog, const SuiteSpec& spec,
+                                 const ResultStore& store, const std::set<std::string>& finished) {
+  std::vector<Unit> units;
+  const double reference = spec.refinement.enabled ? spec.refinement.reference_substeps : 0.0;
+  for (const LearningGroup& g : spec.groups) {
+    const double transfer_cost =
+        static_cast<double>(spec.backends.size()) *
+        (episode_cost(g.base) +
+         (reference > 0 ? episode_cost(g.base, static_cast<int>(reference)) : 0.0));
+    for (const std::string& source : spec.backends) {
+      for (const std::string& learner : g.learners) {
+        for (std::uint64_t seed : spec.seeds) {
+          const std::string key =
+              fmt::format("transfer/{}/{}/{}/{}", g.name, source, learner, seed);
+          if (!finished.count(key)) {
+            units.push_back(transfer_unit(catalog, spec, g, source, learner, seed, store));
+            units.back().expected_cost = transfer_cost;
+          }
+        }
+      }
+    }
+    if (g.name == spec.filmstrip_group) {
+      for (const std::string& backend : spec.backends) {
+        if (!finished.count("filmstrip/" + backend)) {
+          units.push_back(filmstrip_unit(catalog, spec, g, backend, store));
+          units.back().expected_cost = episode_cost(g.base);
+        }
+      }
+    }
+  }
+  for (const LearningGroup& g : spec.groups) {
+    if (!robust(spec, g)) continue;
+    const double cost = static_cast<double>(spec.pushes.magnitudes.size()) * spec.pushes.samples *
+                        episode_cost(g.base);
+    for (const std::string& backend : spec.backends) {
+      for (const std::string& learner : g.learners) {
+        for (std::uint64_t seed : spec.seeds) {
+          if (!finished.count(
+                  fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed))) {
+            units.push_back(robustness_unit(catalog, spec, g, backend, learner, seed, store));
+            units.back().expected_cost = cost;
+          }
+        }
+      }
+    }
+  }
+  if (probing(spec)) {
+    for (const std::string& backend : spec.backends) {
+      if (!finished.count("probe/" + backend)) {
+        units.push_back(probe_unit(catalog, spec, backend, store));
+        units.back().expected_cost =
+            episode_cost(spec.landscape.base, spec.refinement.reference_substeps) *
+            spec.refinement.probe_samples * 10.0;
+      }
+    }
+  }
+  identify(units, suite_digest(spec));
+  return units;
+}
+
+}  // namespace suite_detail
+
+using namespace suite_detail;
+
 int run_suite(const Catalog& catalog, const SuiteArgs& args) {
+  Messenger* messenger = args.messenger;
+  const bool distributed = messenger != nullptr && messenger->size() > 1;
+  if (distributed && messenger->rank() != 0) return serve_suite(catalog, args, *messenger);
+  // made first, so that any error below also tells the workers to end
+  const std::unique_ptr<Coordinator> workers =
+      distributed ? std::make_unique<Coordinator>(*messenger) : nullptr;
   const SuiteSpec spec = load_suite(catalog, args.file);  // every input error before any run
+  if (workers && !args.check) workers->start(suite_digest(spec));  // their inputs too
   if (args.check) {
     fmt::print("{}: ok ({} learning groups, {} backends, {} seeds)\n", args.file,
                spec.groups.size(), spec.backends.size(), spec.seeds.size());
@@ -1273,39 +1399,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   std::signal(SIGTERM, request_stop);
 
   const std::set<std::string> finished = store.finished();
-  // phase 1: learning runs, value grids, arrows; phase 2 needs phase 1's learned policies
-  std::vector<Unit> phase1;
-  for (const LearningGroup& g : spec.groups) {
-    for (const std::string& backend : spec.backends) {
-      for (const std::string& learner : g.learners) {
-        for (std::uint64_t seed : spec.seeds) {
-          phase1.push_back(learning_unit(catalog, g, backend, learner, seed));
-        }
-      }
-    }
-  }
-  if (spec.refinement.enabled) {
-    for (std::size_t i = 0; i < spec.refinement.points.size(); ++i) {
-      phase1.push_back(refine_unit(catalog, spec, i));
-    }
-  }
-  const bool probing =
-      spec.landscape.enabled && spec.refinement.enabled && spec.refinement.probe_samples > 0;
-  if (spec.landscape.enabled) {
-    for (const std::string& backend : spec.backends) {
-      phase1.push_back(landscape_unit(catalog, spec.landscape, backend, 0, "production"));
-      if (spec.refinement.enabled) {
-        for (const int n : spec.refinement.landscape_substeps) {
-          phase1.push_back(
-              landscape_unit(catalog, spec.landscape, backend, n,
-                             n == spec.refinement.reference_substeps ? "reference" : "ladder"));
-        }
-      }
-      for (const std::string& learner : spec.landscape.arrow_learners) {
-        phase1.push_back(arrow_unit(catalog, spec.landscape, backend, learner, spec.seeds.front()));
-      }
-    }
-  }
+  std::vector<Unit> phase1 = plan_independent(catalog, spec);
   const bool sharded = args.shard_count > 0;
   if (sharded) {
     // the i-th independent run in the suite's order belongs to shard i mod N + 1: the
@@ -1319,29 +1413,23 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     }
     phase1 = std::move(share);
   }
-  const long phase2_count = sharded ? 0 : [&] {
-    long n = 0;
-    for (const LearningGroup& g : spec.groups) {
-      n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
-    }
-    n += probing ? static_cast<long>(spec.backends.size()) : 0;
-    for (const LearningGroup& g : spec.groups) {
-      if (spec.robustness &&
-          std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) > 0) {
-        n += static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
-      }
-    }
-    return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
-  }();
-  const long total = static_cast<long>(phase1.size()) + phase2_count;
+  const long total = static_cast<long>(phase1.size()) + (sharded ? 0 : dependent_count(spec));
   long done = static_cast<long>(finished.size());
   std::erase_if(phase1, [&](const Unit& u) { return finished.count(u.key) > 0; });
-  fmt::print("suite {}: {} runs, {} already finished, {} thread(s); results in {}\n", spec.path,
-             total, done, jobs, out.string());
-
+  const std::string where = workers ? fmt::format("{} worker processes (MPI)", workers->size() - 1)
+                                    : fmt::format("{} thread(s)", jobs);
+  fmt::print("suite {}: {} runs, {} already finished, {}; results in {}\n", spec.path, total, done,
+             where, out.string());
+  std::fflush(stdout);
   const auto start = std::chrono::steady_clock::now();
-  bool complete = run_units(phase1, store, jobs, "learning and landscapes", done, total, start);
+  const auto execute = [&](std::vector<Unit>& units, const std::string& phase) {
+    return workers ? workers->run(units, store, phase, done, total, start)
+                   : run_units(units, store, jobs, phase, done, total, start);
+  };
+
+  bool complete = execute(phase1, "learning and landscapes");
   if (complete && sharded) {
+    if (workers) workers->release();
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     fmt::print(
@@ -1351,52 +1439,11 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     return 0;
   }
   if (complete) {
-    std::vector<Unit> phase2;
-    for (const LearningGroup& g : spec.groups) {
-      for (const std::string& source : spec.backends) {
-        for (const std::string& learner : g.learners) {
-          for (std::uint64_t seed : spec.seeds) {
-            const std::string key =
-                fmt::format("transfer/{}/{}/{}/{}", g.name, source, learner, seed);
-            if (!finished.count(key)) {
-              phase2.push_back(transfer_unit(catalog, spec, g, source, learner, seed, store));
-            }
-          }
-        }
-      }
-      if (g.name == spec.filmstrip_group) {
-        for (const std::string& backend : spec.backends) {
-          if (!finished.count("filmstrip/" + backend)) {
-            phase2.push_back(filmstrip_unit(catalog, spec, g, backend, store));
-          }
-        }
-      }
-    }
-    for (const LearningGroup& g : spec.groups) {
-      if (!spec.robustness ||
-          std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) == 0) {
-        continue;
-      }
-      for (const std::string& backend : spec.backends) {
-        for (const std::string& learner : g.learners) {
-          for (std::uint64_t seed : spec.seeds) {
-            if (!finished.count(
-                    fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed))) {
-              phase2.push_back(robustness_unit(catalog, spec, g, backend, learner, seed, store));
-            }
-          }
-        }
-      }
-    }
-    if (probing) {
-      for (const std::string& backend : spec.backends) {
-        if (!finished.count("probe/" + backend)) {
-          phase2.push_back(probe_unit(catalog, spec, backend, store));
-        }
-      }
-    }
-    complete = run_units(phase2, store, jobs, "transfer, probes and filmstrip", done, total, start);
+    std::vector<Unit> phase2 = plan_dependent(catalog, spec, store, finished);
+    if (workers) workers->next_phase(store);
+    complete = execute(phase2, "transfer, probes and filmstrip");
   }
+  if (workers) workers->release();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!complete) {

@@ -48,26 +48,42 @@ void check_new(const Registry<Entry>& into, const Registry<Entry>& from, const s
 
 int plugin_abi_version() { return PEGLAB_PLUGIN_ABI_VERSION; }
 
-std::string sha256_of_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RunError("cannot read '" + path + "' to compute its SHA-256");
+namespace {
+
+// SHA-256 of what feed() gives it, lower-case hex
+template <typename Feed>
+std::string sha256_hex_of(Feed&& feed) {
   std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
   if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) {
     throw RunError("OpenSSL could not start a SHA-256");
   }
-  std::array<char, 1 << 16> buffer{};
-  while (in) {
-    in.read(buffer.data(), buffer.size());
-    if (in.gcount() > 0)
-      EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  if (in.bad()) throw RunError("error reading '" + path + "' for its SHA-256");
+  feed([&](const char* data, std::size_t size) { EVP_DigestUpdate(ctx.get(), data, size); });
   std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
   unsigned int size = 0;
   EVP_DigestFinal_ex(ctx.get(), digest.data(), &size);
   std::string hex;
   for (unsigned int i = 0; i < size; ++i) hex += fmt::format("{:02x}", digest[i]);
   return hex;
+}
+
+}  // namespace
+
+std::string sha256_of_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RunError("cannot read '" + path + "' to compute its SHA-256");
+  std::string hex = sha256_hex_of([&](auto&& update) {
+    std::array<char, 1 << 16> buffer{};
+    while (in) {
+      in.read(buffer.data(), buffer.size());
+      if (in.gcount() > 0) update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    }
+  });
+  if (in.bad()) throw RunError("error reading '" + path + "' for its SHA-256");
+  return hex;
+}
+
+std::string sha256_of_text(std::string_view text) {
+  return sha256_hex_of([&](auto&& update) { update(text.data(), text.size()); });
 }
 
 const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,

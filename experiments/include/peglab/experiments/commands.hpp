@@ -11,6 +11,8 @@
 
 namespace peglab {
 
+class Messenger;
+
 /// `peglab rollout`: one episode, its outcome printed, the trajectory optionally as CSV.
 struct RolloutArgs {
   std::string task = "peg_insertion";
@@ -41,6 +43,9 @@ int run_compare(const Catalog& catalog, const CompareArgs& args);
 /// --plugin, PEGLAB_PLUGIN_PATH and the experiment or suite file's plugins keys are
 /// loaded into catalog. Returns the process exit status: 0 success, 1 a failure while
 /// running, 2 bad usage or bad input (InputError).
-int run_cli(int argc, char** argv, Catalog& catalog);
+/// messenger: set when an MPI launcher started this process (peglab::mpi's
+/// open_mpi_if_launched); then `suite` runs as coordinator (rank 0) and workers, and any
+/// other command is refused (exit 2).
+int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger = nullptr);
 
 }  // namespace peglab

@@ -3,6 +3,7 @@
 // in one transaction together with its "done" mark, so a crash or Ctrl-C loses at most
 // the runs that were still going, and --resume knows exactly what is finished.
 
+#include <limits>
 #include <memory>
 #include <set>
 #include <string>
@@ -50,9 +51,17 @@ class ResultStore {
 
   /// Keys of the finished runs.
   std::set<std::string> finished() const;
-  /// Writes rows and marks key finished, in one transaction (all or nothing).
+  /// Writes rows and marks key finished, in one transaction (all or nothing). unit_id
+  /// (a digest of everything that determines the run's result) and seconds (its wall
+  /// time, wherever it ran) are kept with the mark; neither is a result.
   void commit_run(const std::string& key, const std::string& kind,
-                  const std::vector<StoreRows>& rows);
+                  const std::vector<StoreRows>& rows, const std::string& unit_id = "",
+                  double seconds = std::numeric_limits<double>::quiet_NaN());
+  /// The whole store as bytes (an SQLite database image), for processes that cannot
+  /// open the file: MPI workers build their phase-2 runs from it.
+  std::string snapshot() const;
+  /// A read-write in-memory store holding a snapshot's data (never written to a file).
+  static std::unique_ptr<ResultStore> from_snapshot(const std::string& bytes);
   /// meta table: what the results were made from (the suite file's text).
   std::string meta(const std::string& key) const;
   void set_meta(const std::string& key, const std::string& value);
@@ -69,6 +78,9 @@ class ResultStore {
   void export_csv(const std::string& sql, const std::string& path) const;
 
  private:
+  struct InMemory {};
+  explicit ResultStore(InMemory);
+  void add_run_identity_columns();
   void exec(const std::string& sql) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;

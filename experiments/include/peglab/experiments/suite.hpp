@@ -11,6 +11,8 @@
 
 namespace peglab {
 
+class Messenger;
+
 struct SuiteArgs {
   std::string file;  ///< the suite file (TOML)
   std::string out = "results/suite";
@@ -25,6 +27,14 @@ struct SuiteArgs {
   /// runs what depends on their results (transfer, probes, filmstrip). 0/0: no sharding.
   int shard_index = 0;
   int shard_count = 0;
+  /// Set when started by an MPI launcher with more than one process: rank 0 coordinates
+  /// (the only writer of DIR, handing out units largest first), every other rank runs
+  /// `jobs` units at a time (default 1) and sends the rows back. Results and CSVs are
+  /// those of a one-process run, byte for byte.
+  Messenger* messenger = nullptr;
+  /// A worker that failed before the suite was loaded (a plugin): sent to rank 0.
+  std::string worker_failure;
+  bool worker_failure_is_input = false;
 };
 
 int run_suite(const Catalog& catalog, const SuiteArgs& args);

@@ -2,6 +2,7 @@
 // Loading plugins (peglab/plugin/plugin.hpp) into a Catalog at run time.
 
 #include <string>
+#include <string_view>
 
 #include "peglab/plugin/catalog.hpp"
 
@@ -25,5 +26,7 @@ void load_plugin_path(Catalog& catalog, const std::string& value);
 
 /// SHA-256 of a file's bytes, lower-case hex (OpenSSL). RunError if it cannot be read.
 std::string sha256_of_file(const std::string& path);
+/// SHA-256 of a string's bytes, lower-case hex.
+std::string sha256_of_text(std::string_view text);
 
 }  // namespace peglab
