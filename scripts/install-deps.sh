@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libfmt-dev libcli11-dev libtomlplusplus-dev libtbb-dev libsqlite3-dev doctest-dev
   libbenchmark-dev python3-matplotlib python3-cmaes sqlite3
   libssl-dev pybind11-dev python3-dev python3-numpy python3-pytest chromium
+  openmpi-bin libopenmpi-dev
   clang-format
 )
 

@@ -514,6 +514,10 @@ int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger) {
   suite->add_flag("--check", suite_args.check,
                   "check the suite file and every experiment file it names, print ok; runs and "
                   "writes nothing");
+  suite->add_flag("--plan", suite_args.plan,
+                  "print the runs that need no other run's result as CSV (key, kind, unit_id, "
+                  "expected_cost in physics steps) and how many depend on them; runs and writes "
+                  "nothing");
   suite->add_flag("--resume", suite_args.resume,
                   "keep the finished runs in --out and do only the others");
   suite->add_option("--plots", suite_args.plot_script,
@@ -558,8 +562,8 @@ int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger) {
   // speaks for all (a worker's errors reach it as messages)
   const bool distributed = messenger != nullptr && messenger->size() > 1;
   const bool worker = distributed && messenger->rank() != 0;
-  if (distributed && (!suite->parsed() || suite_args.check)) {
-    if (suite->parsed()) return worker ? 0 : run_suite(catalog, suite_args);  // --check
+  if (distributed && (!suite->parsed() || suite_args.check || suite_args.plan)) {
+    if (suite->parsed()) return worker ? 0 : run_suite(catalog, suite_args);  // --check, --plan
     if (!worker) {
       fmt::print(stderr,
                  "peglab: error: started by an MPI launcher with {} processes: only `peglab "
@@ -568,7 +572,10 @@ int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger) {
     }
     return 2;
   }
-  if (distributed) suite_args.messenger = messenger;
+  if (distributed) {
+    suite_args.messenger = messenger;
+    suite_detail::arm_stop_workers();
+  }
 
   try {
     // every plugin before any name is looked up: an entry's address is fixed from here on

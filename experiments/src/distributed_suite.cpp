@@ -257,7 +257,15 @@ std::map<std::string, const Unit*> by_key(const std::vector<Unit>& units) {
 
 // ---- the coordinator (rank 0) --------------------------------------------------------
 
+namespace {
+// STOP sent in this run: a worker that has ended gets no more messages
+bool g_workers_stopped = false;
+}  // namespace
+
+void arm_stop_workers() { g_workers_stopped = false; }
+
 Coordinator::Coordinator(Messenger& messenger) : messenger_(messenger) {
+  arm_stop_workers();  // a new run: its workers have not been told to end
   slots_.assign(static_cast<std::size_t>(messenger.size()), 0);
   out_.assign(static_cast<std::size_t>(messenger.size()), 0);
   hosts_.assign(static_cast<std::size_t>(messenger.size()), "");
@@ -362,7 +370,7 @@ bool Coordinator::run(std::vector<Unit>& units, ResultStore& store, const std::s
       continue;
     }
     if (r.stopped) continue;
-    store.commit_run(r.key, it->second->kind, r.rows, r.id, r.seconds);
+    store.commit_run(r.key, it->second->kind, r.rows, r.id, r.seconds, it->second->expected_cost);
     ++done;
     ++units_committed_;
     print_progress(done, total, r.key, phase, start, ", " + rank_name(m->from));
@@ -377,10 +385,6 @@ void Coordinator::next_phase(const ResultStore& store) {
   const std::string snapshot = store.snapshot();
   for (int r = 1; r < messenger_.size(); ++r) messenger_.send(r, kPhase, snapshot);
 }
-
-namespace {
-bool g_workers_stopped = false;  // STOP sent: a worker that has ended gets no more messages
-}  // namespace
 
 void stop_workers(Messenger& messenger) {
   if (g_workers_stopped || messenger.rank() != 0) return;

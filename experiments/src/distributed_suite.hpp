@@ -44,9 +44,10 @@ class Coordinator {
   double busy_seconds_ = 0.0;  ///< receiving, checking, committing, handing out
 };
 
-/// Rank 0: tells every worker to end, once (also when the run failed before a
-/// Coordinator existed, e.g. on a plugin error).
+/// Rank 0: tells every worker to end, once per run (also when the run failed before a
+/// Coordinator existed, e.g. on a plugin error). arm_stop_workers() begins a run.
 void stop_workers(Messenger& messenger);
+void arm_stop_workers();
 
 /// A worker: loads the suite, says hello, runs what it is sent until told to stop.
 /// 0, or 2 if it could not load the suite (it told the coordinator why).

@@ -24,7 +24,7 @@ namespace {
 constexpr const char* kSchema = R"(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);
 CREATE TABLE IF NOT EXISTS runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT, unit_id TEXT,
-  seconds REAL);
+  seconds REAL, expected_cost REAL);
 CREATE TABLE IF NOT EXISTS learning_runs(key TEXT PRIMARY KEY, grp TEXT, policy TEXT,
   backend TEXT, learner TEXT, seed INTEGER, learned INTEGER, rollouts_to_success INTEGER,
   iterations INTEGER, final_noise_free_cost REAL, theta TEXT);
@@ -130,11 +130,14 @@ ResultStore::ResultStore(InMemory) : impl_(std::make_unique<Impl>()) {
 }
 
 void ResultStore::add_run_identity_columns() {
-  // stores made before peglab 0.4 lack the unit id and duration of each run
+  // stores made before peglab 0.4 lack the unit id, duration and expected cost of each run
   bool has_id = false;
   for (const auto& column : query("PRAGMA table_info(runs)")) has_id |= column[1] == "unit_id";
-  if (!has_id)
-    exec("ALTER TABLE runs ADD COLUMN unit_id TEXT; ALTER TABLE runs ADD COLUMN seconds REAL;");
+  if (!has_id) {
+    exec(
+        "ALTER TABLE runs ADD COLUMN unit_id TEXT; ALTER TABLE runs ADD COLUMN seconds REAL; "
+        "ALTER TABLE runs ADD COLUMN expected_cost REAL;");
+  }
 }
 
 std::string ResultStore::snapshot() const {
@@ -232,7 +235,7 @@ std::set<std::string> ResultStore::finished() const {
 
 void ResultStore::commit_run(const std::string& key, const std::string& kind,
                              const std::vector<StoreRows>& tables, const std::string& unit_id,
-                             double seconds) {
+                             double seconds, double expected_cost) {
   exec("BEGIN IMMEDIATE");
   try {
     for (const StoreRows& t : tables) {
@@ -267,8 +270,8 @@ void ResultStore::commit_run(const std::string& key, const std::string& kind,
       sqlite3_finalize(stmt);
     }
     sqlite3_stmt* mark = nullptr;
-    sqlite3_prepare_v2(impl_->db, "INSERT INTO runs VALUES(?, ?, datetime('now'), ?, ?)", -1, &mark,
-                       nullptr);
+    sqlite3_prepare_v2(impl_->db, "INSERT INTO runs VALUES(?, ?, datetime('now'), ?, ?, ?)", -1,
+                       &mark, nullptr);
     sqlite3_bind_text(mark, 1, key.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(mark, 2, kind.c_str(), -1, SQLITE_TRANSIENT);
     if (unit_id.empty()) {
@@ -276,10 +279,12 @@ void ResultStore::commit_run(const std::string& key, const std::string& kind,
     } else {
       sqlite3_bind_text(mark, 3, unit_id.c_str(), -1, SQLITE_TRANSIENT);
     }
-    if (std::isfinite(seconds)) {
-      sqlite3_bind_double(mark, 4, seconds);
-    } else {
-      sqlite3_bind_null(mark, 4);
+    for (const auto& [column, value] : {std::pair{4, seconds}, std::pair{5, expected_cost}}) {
+      if (std::isfinite(value)) {
+        sqlite3_bind_double(mark, column, value);
+      } else {
+        sqlite3_bind_null(mark, column);
+      }
     }
     const int rc = sqlite3_step(mark);
     sqlite3_finalize(mark);
@@ -360,10 +365,11 @@ void ResultStore::merge_from(const std::string& path) {
           path, other_id.front().front()));
     }
     // the finished marks, kept as the first store wrote them (columns named: a store
-    // from before peglab 0.4 gained unit_id and seconds at the end when it was opened)
+    // from before peglab 0.4 gained unit_id, seconds and expected_cost at the end when it was
+    // opened)
     exec(
-        "INSERT OR IGNORE INTO main.runs(key, kind, finished_at, unit_id, seconds) SELECT key, "
-        "kind, finished_at, unit_id, seconds FROM shard.runs");
+        "INSERT OR IGNORE INTO main.runs(key, kind, finished_at, unit_id, seconds, expected_cost) "
+        "SELECT key, kind, finished_at, unit_id, seconds, expected_cost FROM shard.runs");
     exec("COMMIT");
   } catch (...) {
     sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -951,7 +951,8 @@ bool run_units(std::vector<Unit>& units, ResultStore& store, int jobs, const std
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
             std::lock_guard<std::mutex> lock(commit_mutex);
-            store.commit_run(units[i].key, units[i].kind, rows, units[i].id, seconds);
+            store.commit_run(units[i].key, units[i].kind, rows, units[i].id, seconds,
+                             units[i].expected_cost);
             ++done;
             if (kill_after > 0 && ++committed_here >= kill_after) {
               std::raise(SIGKILL);  // test hook: die as `kill -9` would, mid-suite
@@ -1351,7 +1352,18 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   const std::unique_ptr<Coordinator> workers =
       distributed ? std::make_unique<Coordinator>(*messenger) : nullptr;
   const SuiteSpec spec = load_suite(catalog, args.file);  // every input error before any run
-  if (workers && !args.check) workers->start(suite_digest(spec));  // their inputs too
+  if (workers && !args.check && !args.plan) workers->start(suite_digest(spec));  // their inputs too
+  if (args.plan) {
+    fmt::print("key,kind,unit_id,expected_cost\n");
+    for (const Unit& u : plan_independent(catalog, spec)) {
+      fmt::print("{},{},{},{}\n", u.key, u.kind, u.id, u.expected_cost);
+    }
+    fmt::print(stderr,
+               "{}: and {} runs built from these runs' results (transfer, filmstrip, "
+               "robustness, probes)\n",
+               spec.path, dependent_count(spec));
+    return 0;
+  }
   if (args.check) {
     fmt::print("{}: ok ({} learning groups, {} backends, {} seeds)\n", args.file,
                spec.groups.size(), spec.backends.size(), spec.seeds.size());

@@ -68,6 +68,15 @@ sqlite3 s1_changed/results.sqlite "UPDATE learning_runs SET final_noise_free_cos
 run 2 merge_conflict.log "$peglab" merge merged_conflict s1 s1_changed s2 s3
 grep -q "two different results for one run: table learning_runs" merge_conflict.log ||
   fail "conflicting results: $(cat merge_conflict.log)"
+# one run under two unit ids (its inputs were not the same): refused, naming the run
+cp -r s1 s1_other_id
+rm -f s1_other_id/.peglab.lock
+sqlite3 s1_other_id/results.sqlite "UPDATE runs SET unit_id = 'f00' WHERE rowid = (SELECT min(rowid) FROM runs)"
+run 2 merge_other_id.log "$peglab" merge merged_other_id s1 s1_other_id
+grep -q "under two different unit ids" merge_other_id.log || fail "one run, two unit ids: $(cat merge_other_id.log)"
+# every run carries its unit id, duration and expected cost
+[ "$(sqlite3 merged/results.sqlite "SELECT count(*) FROM runs WHERE unit_id IS NULL OR seconds IS NULL OR expected_cost IS NULL")" = 0 ] ||
+  fail "a merged run without its unit id, duration or expected cost"
 # a shard cannot be resumed as another shard or as the whole suite
 run 2 resume_other.log "$peglab" suite mini_suite.toml --shard 2/3 --out s1 --resume --python /bin/false
 grep -q "are shard 1/3; this run is shard 2/3" resume_other.log || fail "resume as another shard: $(cat resume_other.log)"

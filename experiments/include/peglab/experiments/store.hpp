@@ -52,11 +52,13 @@ class ResultStore {
   /// Keys of the finished runs.
   std::set<std::string> finished() const;
   /// Writes rows and marks key finished, in one transaction (all or nothing). unit_id
-  /// (a digest of everything that determines the run's result) and seconds (its wall
-  /// time, wherever it ran) are kept with the mark; neither is a result.
+  /// (a digest of everything that determines the run's result), seconds (its wall time,
+  /// wherever it ran) and expected_cost (the physics steps the scheduler expected) are
+  /// kept with the mark; none of them is a result.
   void commit_run(const std::string& key, const std::string& kind,
                   const std::vector<StoreRows>& rows, const std::string& unit_id = "",
-                  double seconds = std::numeric_limits<double>::quiet_NaN());
+                  double seconds = std::numeric_limits<double>::quiet_NaN(),
+                  double expected_cost = std::numeric_limits<double>::quiet_NaN());
   /// The whole store as bytes (an SQLite database image), for processes that cannot
   /// open the file: MPI workers build their phase-2 runs from it.
   std::string snapshot() const;

@@ -21,6 +21,8 @@ struct SuiteArgs {
   std::string plot_script;  ///< default: plots/plot_suite.py beside the suite file
   std::string python = "/usr/bin/python3";
   bool check = false;  ///< only check the suite file and every input it names, run nothing
+  /// only print phase 1's units (key, kind, unit_id, expected_cost) as CSV, run nothing
+  bool plan = false;
   /// --shard K/N (1 <= K <= N): run only the K-th of N shares of the independent runs
   /// (learning, value grids, arrows, refinement: the i-th in the suite's order goes to
   /// shard i mod N + 1), and no exports or report; `peglab merge` combines the shards and
