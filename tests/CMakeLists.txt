@@ -75,7 +75,8 @@ if(PEGLAB_MPI_BUILT)
 endif()
 add_test(NAME cli_mpi
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:peglab>
-          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out "${_mpiexec}")
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out "${_mpiexec}"
+          $<TARGET_FILE:peglab_test_extra_plugin>)
 set_tests_properties(cli_mpi PROPERTIES SKIP_RETURN_CODE 77)
 # The installed package: cmake --install into a scratch prefix, the example plugin built
 # against it with find_package(peglab), loaded by the installed peglab.

@@ -506,10 +506,16 @@ int run_cli(int argc, char** argv, Catalog& catalog, Messenger* messenger) {
 
   SuiteArgs suite_args;
   CLI::App* suite = app.add_subcommand(
-      "suite", "every run a suite file asks for, then CSV exports, figures and report.md");
+      "suite",
+      "every run a suite file asks for, then CSV exports, figures and report.md; started by "
+      "mpirun or srun with N processes, rank 0 coordinates and writes, the others run units "
+      "(README \"MPI\")");
   suite->add_option("suite_file", suite_args.file, "suite file (TOML)")->required();
   suite->add_option("--out", suite_args.out, "results directory")->capture_default_str();
-  suite->add_option("--jobs", suite_args.jobs, "runs in parallel (default: one per core)")
+  suite
+      ->add_option("--jobs", suite_args.jobs,
+                   "runs in parallel (default: one per core; under MPI: on each worker, "
+                   "default 1)")
       ->check(CLI::Range(1, 256));
   suite->add_flag("--check", suite_args.check,
                   "check the suite file and every experiment file it names, print ok; runs and "

@@ -716,8 +716,8 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
       line(fmt::format("- plugin: `{}`, SHA-256 `{}`", plugin_path, sha256));
     }
   }
-  line(fmt::format("- wall time of the last invocation: {:.0f} s with {} thread(s)",
-                   in.wall_seconds, in.jobs));
+  line(fmt::format("- wall time of the last invocation: {:.0f} s with {}", in.wall_seconds,
+                   in.parallelism));
   line(
       "- machine-readable results: `results.sqlite` (one transaction per finished run); CSV "
       "exports in `csv/`");

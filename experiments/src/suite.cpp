@@ -1547,7 +1547,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   inputs.figures_note = figures_note;
   inputs.player = player;
   inputs.wall_seconds = seconds;
-  inputs.jobs = jobs;
+  inputs.parallelism = where;
   write_report(store, inputs, (out / "report.md").string());
   fmt::print("report: {}\n", (out / "report.md").string());
   return 0;

@@ -3,12 +3,14 @@
 # `mpirun --oversubscribe -n 3` (a coordinator and 2 workers) and as 3 shards merged gives
 # byte-identical CSVs; a worker killed mid-suite, then --resume under MPI, ends identical
 # too; errors come once, from rank 0, with exit 2.
-# Usage: mpi_test.sh PEGLAB SOURCE_DIR OUT MPIEXEC   (MPIEXEC empty: MPI configured out)
+# Usage: mpi_test.sh PEGLAB SOURCE_DIR OUT MPIEXEC EXTRA_PLUGIN
+#   (MPIEXEC empty: MPI configured out; EXTRA_PLUGIN: tests/plugins' flawed_box)
 set -u
 peglab="$1"
 src="$2"
 out="$3"
 mpiexec="${4:-}"
+extra_plugin="${5:-}"
 if [ -z "$mpiexec" ]; then
   echo "SKIPPED: peglab was configured without MPI (apt-get install libopenmpi-dev openmpi-bin, then reconfigure)"
   exit 77
@@ -80,6 +82,22 @@ run 2 other.log "${launcher[@]}" -n 1 "$peglab" suite mini_suite.toml --out othe
   -n 1 "$peglab" suite other_suite.toml --out other "${no_python[@]}"
 grep -q "rank 1 on .* has other inputs than rank 0" other.log || fail "a worker with other inputs: $(cat other.log)"
 [ -e other/results.sqlite ] && fail "a store was made with a mismatched worker"
+# a run that fails on a worker (flawed_box's declared cost turns negative: RunError) ends
+# the suite with exit 1, naming the run and the rank
+cat >flawed.toml <<'TOML'
+[experiment]
+task = "flawed_box"
+policy = "dmp"
+learner = "pi2"
+max_iterations = 2
+learned_dofs = ["x"]
+[task]
+mistake = 6
+TOML
+printf '[suite]\nbackends = ["box2d"]\nseeds = [1, 2]\n[learning.flawed]\nexperiment = "flawed.toml"\nlearners = ["pi2"]\n' >flawed_suite.toml
+run 1 flawed.log "${launcher[@]}" -n 3 "$peglab" --plugin "$extra_plugin" suite flawed_suite.toml --out flawed "${no_python[@]}"
+grep -q "peglab: failed: the task's state cost at step 50 is -1.*(run learn/flawed/box2d/pi2/[12] on rank [12] on " flawed.log ||
+  fail "a unit failing on a worker: $(cat flawed.log)"
 # only suites run over MPI
 run 2 learn.log "${launcher[@]}" -n 2 "$peglab" learn mini_dmp.toml --out learn_out
 [ "$(grep -c "only \`peglab suite\` runs over MPI" learn.log)" = 1 ] || fail "learn under MPI: $(cat learn.log)"

@@ -57,7 +57,7 @@ struct ReportInputs {
   std::string figures_note;       ///< empty when the figures were made
   std::string figures_dir;        ///< where the PNGs are, to link those that exist
   double wall_seconds = 0.0;
-  int jobs = 1;
+  std::string parallelism = "1 thread(s)";  ///< what ran the units: "2 thread(s)", MPI workers
 };
 
 void write_report(const ResultStore& store, const ReportInputs& inputs, const std::string& path);
