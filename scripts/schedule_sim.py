@@ -17,16 +17,19 @@ transfer/filmstrip/robustness/probes, is built from phase 1's results):
 
 and the lower bound max(total work / cores, longest unit) per phase.
 
---predict FULL.sqlite models a larger run of the same experiment files (the full suite,
+--predict FULL.sqlite --plan PLAN.csv models a larger run of the same experiment files (the full suite,
 whose store has no durations, from peglab < 0.4) from MEASURED's rates: a learning run
 costs the seconds per rollout that MEASURED's runs of the same group (dmp_seed_updates:
 dmp's), engine and learner took, times the rollouts FULL's run made; arrows scale with
 their count x rollouts per arrow; every other unit takes what the same key (or, for
-transfer and robustness, the mean of its group and engine) took in MEASURED. The model is
+transfer and robustness, the mean of its group and engine) took in MEASURED; its units are
+handed out by the expected costs PLAN.csv gives (`peglab suite FULL_SUITE --plan`, the
+coordinator's own estimate), phase 2's by MEASURED's of the same kind. The model is
 checked against FULL's own span of finished_at on the cores it ran with (--full-cores).
 """
 
 import argparse
+import csv
 import heapq
 import sqlite3
 import statistics
@@ -106,9 +109,26 @@ def simulate(units, cores, coordinator_s, merge_cores):
     return out
 
 
-def full_model(measured, full_db):
+def expected_costs(plan_path, mdb):
+    """The coordinator's order for FULL's units: phase 1's expected costs from
+    `peglab suite FULL_SUITE --plan` (the same code as the coordinator), phase 2's from
+    MEASURED's units of the same kind and group (the estimate depends on nothing else)."""
+    costs = {}
+    if plan_path:
+        with open(plan_path) as f:
+            for row in csv.DictReader(f):
+                costs[row["key"]] = float(row["expected_cost"])
+    by_kind = defaultdict(list)
+    for key, kind, expected in mdb.execute("SELECT key, kind, expected_cost FROM runs"):
+        if expected is not None:
+            by_kind[(kind, key.split("/")[1])].append(expected)
+    return costs, {k: statistics.mean(v) for k, v in by_kind.items()}
+
+
+def full_model(measured, full_db, plan_path=None):
     """Durations of FULL's units from MEASURED's rates (see the module's docstring)."""
     mdb = measured
+    planned, kind_costs = expected_costs(plan_path, mdb)
     per_rollout = {}
     for key, seconds in mdb.execute("SELECT key, seconds FROM runs WHERE kind = 'learning'"):
         _, grp, backend, learner, _ = key.split("/")
@@ -146,7 +166,14 @@ def full_model(measured, full_db):
             seconds = statistics.mean(group_mean[(parts[0], like(parts[1]), parts[2])])
         else:
             seconds = seconds_of[key]
-        units.append((key, kind, seconds, None))
+        expected = planned.get(key)
+        if expected is None:
+            expected = kind_costs.get((kind, like(parts[1]) if len(parts) > 1 else ""))
+        units.append((key, kind, seconds, expected))
+    missing = [u[0] for u in units if u[3] is None]
+    if missing:
+        sys.exit(f"schedule_sim: no expected cost for {len(missing)} units (e.g. {missing[0]}): "
+                 "give --plan with `peglab suite FULL_SUITE --plan > plan.csv`")
     return units
 
 
@@ -171,6 +198,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("measured", help="a results.sqlite written by peglab >= 0.4")
     p.add_argument("--predict", help="a larger run's results.sqlite (no durations needed)")
+    p.add_argument("--plan", help="`peglab suite FULL_SUITE --plan` output: the coordinator's "
+                   "expected costs for --predict's units")
     p.add_argument("--cores", type=int, nargs="+", default=[8, 32, 128])
     p.add_argument("--coordinator-ms", type=float, default=1.0,
                    help="the coordinator's time per result (peglab prints it under MPI)")
@@ -183,7 +212,7 @@ def main():
     table(f"measured ({a.measured})", units, [2] + a.cores, c, a.merge_cores)
     if a.predict:
         full_db, _ = load(a.predict)
-        modelled = suite_order(full_model(db, full_db))
+        modelled = suite_order(full_model(db, full_db, a.plan))
         check = simulate(modelled, a.full_cores, c, a.merge_cores)["queue, suite order"]
         print(f"\nmodel check: {a.predict} predicted {check / 60:.1f} min on {a.full_cores} cores; "
               f"its finished_at span is {span_seconds(full_db) / 60:.1f} min")

@@ -78,6 +78,9 @@ add_test(NAME cli_mpi
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out "${_mpiexec}"
           $<TARGET_FILE:peglab_test_extra_plugin>)
 set_tests_properties(cli_mpi PROPERTIES SKIP_RETURN_CODE 77)
+# The scheduling simulation behind BENCHMARKS.md "Suites over MPI": known answers.
+add_test(NAME schedule_sim
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/schedule_sim_test.py ${PROJECT_SOURCE_DIR})
 # The installed package: cmake --install into a scratch prefix, the example plugin built
 # against it with find_package(peglab), loaded by the installed peglab.
 add_test(NAME installed_package

@@ -885,6 +885,49 @@ def fig_robustness(csv_dir, figures_dir):
     return save(fig, figures_dir, "robustness.png")
 
 
+def fig_sensitivity(csv_dir, figures_dir):
+    """Learned fraction per initial theta (seed section 6), one panel per engine, one line
+    per group and learner, with Wilson 95% intervals."""
+    rows = read_csv(os.path.join(csv_dir, "sensitivity.csv"), numeric=("point", "learned"),
+                    text=("group", "backend", "learner", "theta0"))
+    if rows is None:
+        raise Skip("no csv/sensitivity.csv (the suite has no [sensitivity])")
+    engines = engines_of(rows)
+    points = sorted({r["point"] for r in rows})
+    labels = {r["point"]: "(" + r["theta0"].replace(";", ", ") + ")" for r in rows}
+    fig, axes = plt.subplots(1, len(engines), figsize=(max(4.2, 0.9 * len(points) + 1.5) * len(engines), 3.8),
+                             sharey=True, squeeze=False, constrained_layout=True)
+    fig.suptitle("Runs that learned, per initial θ₀\n(Wilson 95% intervals)")
+    for ax, engine in zip(axes[0], engines):
+        cases = sorted({(r["group"], r["learner"]) for r in rows if r["backend"] == engine})
+        width = 0.8 / max(1, len(cases))
+        for c, (group, learner) in enumerate(cases):
+            xs, rate, lo, hi = [], [], [], []
+            for p in points:
+                runs = [r for r in rows if r["backend"] == engine and r["group"] == group
+                        and r["learner"] == learner and r["point"] == p]
+                if not runs:
+                    continue
+                k, n = sum(r["learned"] for r in runs), len(runs)
+                xs.append(p + (c - (len(cases) - 1) / 2) * width)
+                rate.append(k / n)
+                low, high = wilson(k, n)
+                lo.append(k / n - low)
+                hi.append(high - k / n)
+            ax.errorbar(xs, rate, yerr=[lo, hi], fmt="o", capsize=3,
+                        label=f"{learner}" if len({g for g, _ in cases}) == 1 else f"{group}, {learner}")
+        ax.set_title(engine)
+        ax.set_xticks(points)
+        ax.set_xticklabels([labels[p] for p in points], rotation=30, ha="right", fontsize=8)
+        ax.set_xlabel("initial θ₀")
+        ax.axhline(0.5, color="0.6", linewidth=0.8)
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(True, color="0.9", linewidth=0.6)
+        ax.legend(loc="best", fontsize=8)
+    axes[0][0].set_ylabel("fraction of runs that learned")
+    return save(fig, figures_dir, "sensitivity.png")
+
+
 FIGURES = [
     ("fig1_filmstrip.png", fig_filmstrip, ()),
     ("fig2_fd.png", fig_value_arrows, ("fd", 2, "FD gradient")),
@@ -895,6 +938,7 @@ FIGURES = [
     ("transfer_reference.png", fig_transfer, ("reference",)),
     ("refinement.png", fig_refinement, ()),
     ("robustness.png", fig_robustness, ()),
+    ("sensitivity.png", fig_sensitivity, ()),
 ]
 
 

@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "peglab/core/disturbance.hpp"
 #include "peglab/core/errors.hpp"
@@ -949,6 +950,80 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
             "success at: linear {}, DMP {} (a verdict needs the Wilson intervals apart at some "
             "magnitude, and never the other way).",
             b, verdict, half_text(half["linear_gaussian"]), half_text(half["dmp"])));
+      }
+    }
+    line();
+  }
+
+  // seed section 6: "very sensitive to the initial parameters"
+  if (in.sensitivity) {
+    line("## Sensitivity to the initial parameters (the seed's section 6)");
+    line();
+    line(
+        "The learning runs of the groups in [sensitivity] again from each initial θ₀, on every "
+        "engine, learner and seed, with the learning run's own random streams (so the noise is "
+        "paired across θ₀). Per θ₀: runs that learned the task within the budget, with the "
+        "Wilson 95% interval, and the median rollouts to the first success among them. The "
+        "claim **agrees** on an engine and learner when two θ₀ have disjoint intervals (where "
+        "learning starts changes whether it succeeds, beyond chance), **does not agree** when "
+        "every θ₀'s interval lies above one half (it learns from everywhere in the grid), and "
+        "is inconclusive else. Data: `csv/sensitivity.csv`; figure: "
+        "`figures/sensitivity.png`.");
+    line();
+    line(
+        "| group | engine | learner | θ₀: learned / runs [Wilson 95%], median rollouts | verdict "
+        "|");
+    line("|---|---|---|---|---|");
+    const auto rows = store.query(
+        "SELECT grp, backend, learner, point, theta0, sum(learned), count(*) FROM sensitivity "
+        "GROUP BY grp, backend, learner, point ORDER BY grp, backend, learner, point");
+    std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::size_t>> cases;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      cases[{rows[i][0], rows[i][1], rows[i][2]}].push_back(i);
+    }
+    for (const std::string& b : in.backends) {
+      for (const auto& [what, indices] : cases) {
+        const auto& [group, backend, learner] = what;
+        if (backend != b) continue;
+        std::string cells;
+        std::vector<std::pair<double, double>> intervals;
+        for (const std::size_t i : indices) {
+          const int k = std::stoi(rows[i][5]), n = std::stoi(rows[i][6]);
+          const auto interval = wilson_interval(k, n);
+          intervals.push_back(interval);
+          std::vector<double> to_success;
+          for (const auto& r : store.query(fmt::format(
+                   "SELECT rollouts_to_success FROM sensitivity WHERE grp = '{}' AND backend = "
+                   "'{}' AND learner = '{}' AND point = {} AND learned = 1",
+                   group, backend, learner, rows[i][3]))) {
+            to_success.push_back(number(r[0]));
+          }
+          const std::string median =
+              to_success.empty() ? "–" : fmt::format("{:.0f}", quantile(to_success, 0.5));
+          std::string theta0 = rows[i][4];
+          for (std::size_t at = theta0.find(';'); at != std::string::npos;
+               at = theta0.find(';', at)) {
+            theta0.replace(at, 1, ", ");
+          }
+          cells += fmt::format("{}({}): {}/{} [{:.2f}, {:.2f}], {}", cells.empty() ? "" : "; ",
+                               theta0, k, n, interval.first, interval.second, median);
+        }
+        bool apart = false, everywhere = true;
+        for (std::size_t a = 0; a < intervals.size(); ++a) {
+          everywhere = everywhere && intervals[a].first > 0.5;
+          for (std::size_t c = 0; c < a; ++c) {
+            apart = apart || intervals[a].first > intervals[c].second ||
+                    intervals[c].first > intervals[a].second;
+          }
+        }
+        const std::string verdict = apart        ? "agrees"
+                                    : everywhere ? "does not agree"
+                                                 : "inconclusive";
+        line(fmt::format("| {} | {} | {} | {} | {} |", group, backend, learner, cells, verdict));
+        robustness_claims.push_back(fmt::format(
+            "- **{}, {}, {}, section 6: \"the methods are very sensitive to the initial "
+            "parameters\"** — {} ({} initial θ₀, \"Sensitivity to the initial parameters\").",
+            backend, group, learner, verdict, indices.size()));
       }
     }
     line();

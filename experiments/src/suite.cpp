@@ -82,11 +82,11 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   spec.text = read_text(path);
   const ExperimentFile file = ExperimentFile::parse(spec.text, path);
   const fs::path folder = fs::path(path).parent_path();
-  file.require_subtables_in(
-      "", {"suite", "learning", "landscape", "refinement", "filmstrip", "robustness"});
+  file.require_subtables_in("", {"suite", "learning", "landscape", "refinement", "filmstrip",
+                                 "robustness", "sensitivity"});
   file.require_keys_in("", {});
   file.require_keys_in("learning", {});
-  for (const char* table : {"suite", "landscape", "filmstrip", "refinement"}) {
+  for (const char* table : {"suite", "landscape", "filmstrip", "refinement", "sensitivity"}) {
     file.require_leaf(table);
   }
   file.require_keys_in("suite", {"description", "backends", "seeds", "plugins"});
@@ -94,6 +94,7 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                        {"experiment", "theta_y", "theta_theta", "granularity", "arrow_granularity",
                         "arrow_rollouts", "arrow_variance", "arrow_learners"});
   file.require_keys_in("filmstrip", {"group", "frames"});
+  file.require_keys_in("sensitivity", {"groups", "initial"});
   file.require_keys_in("refinement",
                        {"experiment", "substeps", "points", "tolerance", "perturb", "samples",
                         "reference_substeps", "landscape_substeps", "probe_samples"});
@@ -364,6 +365,51 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     }
     require_unique(file, "robustness", "groups", spec.robustness_groups);
   }
+  if (file.has_table("sensitivity")) {
+    // seed section 6, "very sensitive to the initial parameters": each group's learning
+    // runs (every engine, learner and seed) again from each initial theta
+    spec.sensitivity = true;
+    std::vector<std::string> all;
+    for (const LearningGroup& g : spec.groups) all.push_back(g.name);
+    spec.sensitivity_groups = file.strings("sensitivity", "groups").value_or(all);
+    if (spec.sensitivity_groups.empty()) {
+      throw InputError(file.where("sensitivity", "groups") + "'groups' names no group");
+    }
+    require_unique(file, "sensitivity", "groups", spec.sensitivity_groups);
+    std::size_t width = 0;
+    for (const std::string& name : spec.sensitivity_groups) {
+      const auto g = std::find_if(spec.groups.begin(), spec.groups.end(),
+                                  [&](const LearningGroup& l) { return l.name == name; });
+      if (g == spec.groups.end()) {
+        throw InputError(file.where("sensitivity", "groups") + "no [learning." + name +
+                         "] in this suite");
+      }
+      const auto w = static_cast<std::size_t>(g->base.initial.size());
+      if (width != 0 && w != width) {
+        throw InputError(file.where("sensitivity", "groups") +
+                         fmt::format("the groups learn {} and {} parameters: 'initial' holds "
+                                     "vectors of one length, so list groups of one policy",
+                                     width, w));
+      }
+      width = w;
+    }
+    const auto rows = file.real_rows("sensitivity", "initial", width);
+    if (!rows || rows->empty()) {
+      throw InputError(file.where("sensitivity", rows ? "initial" : "") +
+                       fmt::format("'initial' must list the initial parameter vectors (each of "
+                                   "{} numbers), e.g. initial = [[0.0, 0.0], [1.0, 0.0]]",
+                                   width));
+    }
+    constexpr std::size_t kMaxInitialPoints = 1000;
+    if (rows->size() > kMaxInitialPoints) {
+      throw InputError(
+          file.where("sensitivity", "initial") +
+          fmt::format("{} initial vectors: at most {}", rows->size(), kMaxInitialPoints));
+    }
+    for (const std::vector<double>& row : *rows) {
+      spec.initial_points.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()));
+    }
+  }
   // Fig. 1 draws one moving body (the actuated one) among the fixed ones, so by default the
   // first group whose task tracks no other body; a named group tracking more is refused
   const auto one_moving_body = [](const LearningGroup& g) {
@@ -494,6 +540,39 @@ Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::st
                     // filmstrip run; with the default stop rule it is also the last theta
                     join_theta(first ? first->theta : last.theta)}}};
     return {iterations, run};
+  };
+  return u;
+}
+
+// Seed section 6: a group's learning run again, from the index-th [sensitivity] initial
+// theta. The random streams are the learning run's (seed, run 0): at the experiment's own
+// initial theta the two runs are the same run, and between initial thetas the noise is
+// paired (common random numbers).
+Unit sensitivity_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
+                      const std::string& backend, const std::string& learner, std::uint64_t seed,
+                      std::size_t index) {
+  Unit u;
+  u.key = fmt::format("sensitivity/{}/{}/{}/{}/{}", g.name, index, backend, learner, seed);
+  u.kind = "sensitivity";
+  LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  problem.backend_name = backend;
+  problem.backend = &catalog.backends.at(backend);
+  problem.backend_settings = problem.settings_for(backend);
+  problem.seed = seed;
+  problem.jobs = 1;
+  problem.initial = spec.initial_points[index];
+  u.run = [problem = std::move(problem), key = u.key, group = g.name,
+           index]() -> std::vector<StoreRows> {
+    const LearningResult r = run_learning(problem, {}, &g_stop);
+    if (r.stopped) return {};
+    const IterationRecord& last = r.records.back();
+    const IterationRecord* first = r.first_success();
+    return {StoreRows{"sensitivity",
+                      {{key, group, problem.policy_name, problem.backend_name, problem.learner_name,
+                        static_cast<long long>(problem.seed), static_cast<long long>(index),
+                        join_theta(problem.initial), static_cast<long long>(r.learned),
+                        first ? StoreValue{static_cast<long long>(first->rollouts)} : StoreValue{},
+                        static_cast<long long>(last.iteration), last.noise_free_cost}}}};
   };
   return u;
 }
@@ -988,6 +1067,13 @@ void write_geometry(const Task& task, const std::string& path) {
 
 void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path& csv) {
   fs::create_directories(csv);
+  if (spec.sensitivity) {
+    store.export_csv(
+        "SELECT grp AS \"group\", policy, backend, learner, point, theta0, seed, learned, "
+        "rollouts_to_success, iterations, final_noise_free_cost FROM sensitivity ORDER BY grp, "
+        "backend, learner, point, seed",
+        (csv / "sensitivity.csv").string());
+  }
   if (spec.robustness) {
     store.export_csv(
         "SELECT grp AS \"group\", policy, backend, learner, seed, magnitude, samples, "
@@ -1216,6 +1302,23 @@ std::vector<Unit> plan_independent(const Catalog& catalog, const SuiteSpec& spec
         for (std::uint64_t seed : spec.seeds) {
           units.push_back(learning_unit(catalog, g, backend, learner, seed));
           units.back().expected_cost = cost;
+        }
+      }
+    }
+  }
+  for (const std::string& name : spec.sensitivity_groups) {
+    const LearningGroup& g = *std::find_if(spec.groups.begin(), spec.groups.end(),
+                                           [&](const LearningGroup& l) { return l.name == name; });
+    for (std::size_t i = 0; i < spec.initial_points.size(); ++i) {
+      for (const std::string& backend : spec.backends) {
+        for (const std::string& learner : g.learners) {
+          const LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+          const double cost =
+              problem.max_iterations * rollouts_per_iteration(problem) * episode_cost(problem);
+          for (std::uint64_t seed : spec.seeds) {
+            units.push_back(sensitivity_unit(catalog, spec, g, backend, learner, seed, i));
+            units.back().expected_cost = cost;
+          }
         }
       }
     }
@@ -1521,6 +1624,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     inputs.refinement.control_period = spec.groups.front().base.task->episode().control_period;
   }
   inputs.seeds = spec.seeds;
+  inputs.sensitivity = spec.sensitivity;
   inputs.robustness = spec.robustness;
   if (spec.robustness) {
     const DisturbanceSpec& d = spec.pushes;

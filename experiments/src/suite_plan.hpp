@@ -79,6 +79,10 @@ struct SuiteSpec {
   bool robustness = false;
   std::vector<std::string> robustness_groups;
   DisturbanceSpec pushes;
+  /// [sensitivity]: the learning runs of these groups again from each initial theta
+  bool sensitivity = false;
+  std::vector<std::string> sensitivity_groups;
+  std::vector<Eigen::VectorXd> initial_points;
 };
 
 /// One independent piece of a suite: its result rows are committed in one transaction.

@@ -34,8 +34,21 @@ grep -q "^| box2d | dmp | " "$out/a/report.md" || fail "report has no robustness
 learned=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM learning_runs WHERE grp = 'dmp' AND learned = 1")
 pushed=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM robustness WHERE samples = 3")
 [ "$pushed" = "$((2 * learned))" ] || fail "robustness rows: $pushed, expected 2 per learned run ($learned)"
+# [sensitivity]: group dmp's runs again from 2 initial thetas (2 learners x 2 seeds); the
+# first theta is the experiment's own, and the streams are the learning run's, so there
+# the sensitivity runs are the learning runs
+grep -q "## Sensitivity to the initial parameters (the seed's section 6)" "$out/a/report.md" ||
+  fail "report has no sensitivity part"
+grep -q '"the methods are very sensitive to the initial parameters"\*\* — \(agrees\|does not agree\|inconclusive\)' \
+  "$out/a/report.md" || fail "report has no sensitivity verdict"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM sensitivity")" = 8 ] || fail "sensitivity rows: expected 8"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM sensitivity s JOIN learning_runs l ON
+  l.grp = s.grp AND l.backend = s.backend AND l.learner = s.learner AND l.seed = s.seed WHERE
+  s.point = 0 AND s.theta0 = '0.6;0' AND s.learned = l.learned AND s.iterations = l.iterations AND
+  s.final_noise_free_cost = l.final_noise_free_cost")" = 4 ] ||
+  fail "from the experiment's own initial theta the sensitivity runs differ from the learning runs"
 for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry refinement \
-  refinement_pairs probes robustness; do
+  refinement_pairs probes robustness sensitivity; do
   [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
 done
 grep -q "## Learning: dmp_changed" "$out/a/report.md" || fail "report has no table for the second group"

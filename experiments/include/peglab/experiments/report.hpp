@@ -51,6 +51,7 @@ struct ReportInputs {
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< (path, sha256) of each loaded
   ReportRefinement refinement;
+  bool sensitivity = false;       ///< the suite has [sensitivity] (learning from each initial θ)
   bool robustness = false;        ///< the suite has [robustness]
   std::string robustness_text;    ///< what pushes, for the report
   bool robustness_noise = false;  ///< the pushes are execution noise (stability claim)
