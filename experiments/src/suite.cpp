@@ -507,17 +507,25 @@ std::uint64_t name_index(const std::string& name) {
   return h;
 }
 
-Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::string& backend,
-                   const std::string& learner, std::uint64_t seed) {
-  Unit u;
-  u.key = fmt::format("learn/{}/{}/{}/{}", g.name, backend, learner, seed);
-  u.kind = "learning";
+// A group's learning problem on one engine, with one learner and seed
+LearningProblem run_problem(const Catalog& catalog, const LearningGroup& g,
+                            const std::string& backend, const std::string& learner,
+                            std::uint64_t seed) {
   LearningProblem problem = with_learner(g.base, *g.experiment, learner);
   problem.backend_name = backend;
   problem.backend = &catalog.backends.at(backend);
   problem.backend_settings = problem.settings_for(backend);
   problem.seed = seed;
   problem.jobs = 1;  // the suite runs whole runs in parallel instead
+  return problem;
+}
+
+Unit learning_unit(const Catalog& catalog, const LearningGroup& g, const std::string& backend,
+                   const std::string& learner, std::uint64_t seed) {
+  Unit u;
+  u.key = fmt::format("learn/{}/{}/{}/{}", g.name, backend, learner, seed);
+  u.kind = "learning";
+  LearningProblem problem = run_problem(catalog, g, backend, learner, seed);
   u.run = [problem = std::move(problem), key = u.key, group = g.name]() -> std::vector<StoreRows> {
     const LearningResult r = run_learning(problem, {}, &g_stop);
     if (r.stopped) return {};
@@ -554,12 +562,7 @@ Unit sensitivity_unit(const Catalog& catalog, const SuiteSpec& spec, const Learn
   Unit u;
   u.key = fmt::format("sensitivity/{}/{}/{}/{}/{}", g.name, index, backend, learner, seed);
   u.kind = "sensitivity";
-  LearningProblem problem = with_learner(g.base, *g.experiment, learner);
-  problem.backend_name = backend;
-  problem.backend = &catalog.backends.at(backend);
-  problem.backend_settings = problem.settings_for(backend);
-  problem.seed = seed;
-  problem.jobs = 1;
+  LearningProblem problem = run_problem(catalog, g, backend, learner, seed);
   problem.initial = spec.initial_points[index];
   u.run = [problem = std::move(problem), key = u.key, group = g.name,
            index]() -> std::vector<StoreRows> {
@@ -1285,6 +1288,12 @@ double rollouts_per_iteration(const LearningProblem& problem) {
   return 10.0;
 }
 
+// A learning run's upper bound: every iteration of its budget
+double learning_cost(const LearningGroup& g, const std::string& learner) {
+  const LearningProblem problem = with_learner(g.base, *g.experiment, learner);
+  return problem.max_iterations * rollouts_per_iteration(problem) * episode_cost(problem);
+}
+
 void identify(std::vector<Unit>& units, const std::string& digest) {
   for (Unit& u : units) u.id = sha256_of_text(digest + "\n" + u.key);
 }
@@ -1296,9 +1305,7 @@ std::vector<Unit> plan_independent(const Catalog& catalog, const SuiteSpec& spec
   for (const LearningGroup& g : spec.groups) {
     for (const std::string& backend : spec.backends) {
       for (const std::string& learner : g.learners) {
-        const LearningProblem problem = with_learner(g.base, *g.experiment, learner);
-        const double cost =
-            problem.max_iterations * rollouts_per_iteration(problem) * episode_cost(problem);
+        const double cost = learning_cost(g, learner);
         for (std::uint64_t seed : spec.seeds) {
           units.push_back(learning_unit(catalog, g, backend, learner, seed));
           units.back().expected_cost = cost;
@@ -1312,9 +1319,7 @@ std::vector<Unit> plan_independent(const Catalog& catalog, const SuiteSpec& spec
     for (std::size_t i = 0; i < spec.initial_points.size(); ++i) {
       for (const std::string& backend : spec.backends) {
         for (const std::string& learner : g.learners) {
-          const LearningProblem problem = with_learner(g.base, *g.experiment, learner);
-          const double cost =
-              problem.max_iterations * rollouts_per_iteration(problem) * episode_cost(problem);
+          const double cost = learning_cost(g, learner);
           for (std::uint64_t seed : spec.seeds) {
             units.push_back(sensitivity_unit(catalog, spec, g, backend, learner, seed, i));
             units.back().expected_cost = cost;

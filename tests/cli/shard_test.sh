@@ -12,22 +12,8 @@ mkdir -p "$out"
 cp "$src/tests/cli/mini_suite.toml" "$src/tests/cli/mini_dmp.toml" "$out/"
 cd "$out" || exit 1
 failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-run() {  # expected_status log command...
-  local want="$1" log="$2"
-  shift 2
-  "$@" >"$log" 2>&1
-  local got=$?
-  [ "$got" = "$want" ] || fail "$*: exit $got, expected $want ($(tail -5 "$log"))"
-}
-same_csvs() {  # dir_a dir_b what
-  local n=0
-  for f in "$1"/csv/*.csv; do
-    n=$((n + 1))
-    cmp -s "$f" "$2/csv/$(basename "$f")" || fail "$3: $(basename "$f") differs"
-  done
-  [ "$n" -ge 8 ] || fail "$3: only $n CSV files in $1/csv"
-}
+# shellcheck source=suite_checks.sh
+source "$src/tests/cli/suite_checks.sh"
 
 run 0 whole.log "$peglab" suite mini_suite.toml --out whole --jobs 2 --python /bin/false
 for k in 1 2 3; do
