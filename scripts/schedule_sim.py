@@ -41,9 +41,7 @@ PHASE2 = {"transfer", "filmstrip", "robustness", "probe"}
 
 
 def load(path):
-    db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    columns = {row[1] for row in db.execute("PRAGMA table_info(runs)")}
-    return db, columns
+    return sqlite3.connect(f"file:{path}?mode=ro", uri=True)
 
 
 def measured_units(db):
@@ -58,9 +56,9 @@ def measured_units(db):
 
 
 def suite_order(units):
-    """The suite's order: peglab's plan lists learning, refinement, landscape, arrows; commit
-    order within a kind follows it closely (rowid)."""
-    rank = {"learning": 0, "refinement": 1, "landscape": 2, "arrows": 2,
+    """The suite's order: peglab's plan lists learning, sensitivity, refinement, landscape,
+    arrows; commit order within a kind follows it closely (rowid)."""
+    rank = {"learning": 0, "sensitivity": 0, "refinement": 1, "landscape": 2, "arrows": 2,
             "transfer": 3, "filmstrip": 3, "robustness": 4, "probe": 5}
     return sorted(units, key=lambda u: rank.get(u[1], 9))
 
@@ -206,12 +204,12 @@ def main():
     p.add_argument("--merge-cores", type=int, default=8, help="cores of the node that merges shards")
     p.add_argument("--full-cores", type=int, default=2, help="cores FULL ran on, to check the model")
     a = p.parse_args()
-    db, _ = load(a.measured)
+    db = load(a.measured)
     units = suite_order(measured_units(db))
     c = a.coordinator_ms / 1e3
     table(f"measured ({a.measured})", units, [2] + a.cores, c, a.merge_cores)
     if a.predict:
-        full_db, _ = load(a.predict)
+        full_db = load(a.predict)
         modelled = suite_order(full_model(db, full_db, a.plan))
         check = simulate(modelled, a.full_cores, c, a.merge_cores)["queue, suite order"]
         print(f"\nmodel check: {a.predict} predicted {check / 60:.1f} min on {a.full_cores} cores; "

@@ -15,13 +15,9 @@ if [ -z "$mpiexec" ]; then
   echo "SKIPPED: peglab was configured without MPI (apt-get install libopenmpi-dev openmpi-bin, then reconfigure)"
   exit 77
 fi
-rm -rf "$out"
-mkdir -p "$out"
-cp "$src/tests/cli/mini_suite.toml" "$src/tests/cli/mini_dmp.toml" "$out/"
-cd "$out" || exit 1
-failures=0
 # shellcheck source=suite_checks.sh
 source "$src/tests/cli/suite_checks.sh"
+mini_suite_scratch "$src" "$out"
 launcher=("$mpiexec" --oversubscribe)
 [ "$(id -u)" = 0 ] && launcher+=(--allow-run-as-root)  # CI runs as root
 no_python=(--python /bin/false)

@@ -70,11 +70,11 @@ class Store(unittest.TestCase):
                        "unit_id TEXT, seconds REAL, expected_cost REAL)")
             db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/1', 'learning', '', 'x', 2.5, 7)")
             db.commit()
-            got, _ = sim.load(path)
+            got = sim.load(path)
             self.assertEqual(sim.measured_units(got), [("learn/g/box2d/pi2/1", "learning", 2.5, 7.0)])
             db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/2', 'learning', '', 'y', NULL, 7)")
             db.commit()
-            got, _ = sim.load(path)
+            got = sim.load(path)
             with self.assertRaises(SystemExit):
                 sim.measured_units(got)
 

@@ -7,13 +7,9 @@ set -u
 peglab="$1"
 src="$2"
 out="$3"
-rm -rf "$out"
-mkdir -p "$out"
-cp "$src/tests/cli/mini_suite.toml" "$src/tests/cli/mini_dmp.toml" "$out/"
-cd "$out" || exit 1
-failures=0
 # shellcheck source=suite_checks.sh
 source "$src/tests/cli/suite_checks.sh"
+mini_suite_scratch "$src" "$out"
 
 run 0 whole.log "$peglab" suite mini_suite.toml --out whole --jobs 2 --python /bin/false
 for k in 1 2 3; do

@@ -1,6 +1,14 @@
 # Sourced by the suite tests that compare whole suites (shard_test.sh, mpi_test.sh):
+# mini_suite_scratch (a fresh folder OUT with the mini suite, made the working folder),
 # fail, run (a command with its expected exit status, output to a log) and same_csvs
-# (two results folders' CSV exports byte for byte). The caller sets failures=0.
+# (two results folders' CSV exports byte for byte).
+failures=0
+mini_suite_scratch() {  # source_dir out
+  rm -rf "$2"
+  mkdir -p "$2"
+  cp "$1/tests/cli/mini_suite.toml" "$1/tests/cli/mini_dmp.toml" "$2/"
+  cd "$2" || exit 1
+}
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 run() {  # expected_status log command...
   local want="$1" log="$2"
