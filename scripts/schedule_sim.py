@@ -56,10 +56,11 @@ def measured_units(db):
 
 
 def suite_order(units):
-    """The suite's order: peglab's plan lists learning, sensitivity, refinement, landscape,
-    arrows; commit order within a kind follows it closely (rowid)."""
-    rank = {"learning": 0, "sensitivity": 0, "refinement": 1, "landscape": 2, "arrows": 2,
-            "transfer": 3, "filmstrip": 3, "robustness": 4, "probe": 5}
+    """The suite's order: peglab's plan lists learning, sensitivity, dimensions, refinement,
+    landscape, arrows; commit order within a kind follows it closely (rowid)."""
+    rank = {"learning": 0, "sensitivity": 0, "dimensions": 0, "refinement": 1, "landscape": 2,
+            "arrows": 2, "transfer": 3, "filmstrip": 3, "robustness": 4, "stability": 4,
+            "probe": 5}
     return sorted(units, key=lambda u: rank.get(u[1], 9))
 
 

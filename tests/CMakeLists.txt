@@ -6,9 +6,11 @@ add_executable(peglab_unit_tests
   unit/main.cpp unit/params_test.cpp unit/registry_test.cpp unit/random_test.cpp
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
   unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp
-  unit/task_scene_test.cpp unit/disturbance_test.cpp unit/distributed_suite_test.cpp)
+  unit/task_scene_test.cpp unit/disturbance_test.cpp unit/distributed_suite_test.cpp
+  unit/report_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
-  peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest)
+  peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest
+  fmt::fmt)
 # the distributed-suite test runs the CLI tests' mini suite
 target_compile_definitions(peglab_unit_tests PRIVATE
   PEGLAB_TEST_CLI_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cli")

@@ -10,6 +10,9 @@ Reads whichever of these exist in --csv (see experiments/plots/README.md for the
     learning_iterations.csv       -> fig5_<group>.png for each learning group
     transfer.csv                  -> transfer.png (and transfer_reference.png)
     refinement.csv                -> refinement.png
+    robustness.csv, stability.csv -> robustness.png, stability.png
+    sensitivity.csv               -> sensitivity.png
+    dimensions.csv                -> dimensions.png
 A figure whose CSV is missing or empty is skipped with one line saying so. Every PNG
 written is printed as its path. Exit status: 0 on success, 1 if a CSV is malformed (the
 message names file, line and column; the other figures are still drawn), 2 on bad usage.
@@ -49,10 +52,12 @@ except ImportError as e:
 
 DPI = 120  # readable on screen and in report.md without huge files
 ENGINE_ORDER = ["box2d", "bullet", "mujoco"]  # panels left to right; unknown names after
-LEARNER_ORDER = ["fd", "reinforce", "pi2"]
-LEARNER_LABEL = {"fd": "FD", "reinforce": "REINFORCE", "pi2": "PI²"}
+LEARNER_ORDER = ["fd", "reinforce", "pi2", "pibb", "cem", "cmaes"]
+LEARNER_LABEL = {"fd": "FD", "reinforce": "REINFORCE", "pi2": "PI²", "pibb": "PI^BB", "cem": "CEM",
+                 "cmaes": "CMA-ES"}
 # one colour per learner in every figure (matplotlib's default cycle, colour-blind safe-ish)
-LEARNER_COLOUR = {"fd": "tab:blue", "reinforce": "tab:orange", "pi2": "tab:green"}
+LEARNER_COLOUR = {"fd": "tab:blue", "reinforce": "tab:orange", "pi2": "tab:green", "pibb": "tab:red",
+                  "cem": "tab:purple", "cmaes": "tab:brown"}
 POLICY_LABEL = {"dmp": "DMP", "linear_gaussian": "linear Gaussian"}
 ARROW_SETTINGS = ("rollouts", "exploration_variance")  # optional arrows.csv columns, titled
 ARROW_FRACTION = 0.7  # drawn arrow length per arrow-grid spacing: long enough to read
@@ -851,15 +856,19 @@ def wilson(k, n, z=1.96):
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def fig_robustness(csv_dir, figures_dir):
-    rows = read_csv(os.path.join(csv_dir, "robustness.csv"),
+def fig_robustness(csv_dir, figures_dir, study="robustness"):
+    """Success against disturbance magnitude of the learned DMP and linear policies: the
+    study [robustness] (pushes) or [stability] (execution noise)."""
+    rows = read_csv(os.path.join(csv_dir, f"{study}.csv"),
                     numeric=("magnitude", "samples", "successes"), text=("backend", "policy"))
     if rows is None:
-        raise Skip("no csv/robustness.csv (the suite has no [robustness], or nothing learned)")
+        raise Skip(f"no csv/{study}.csv (the suite has no [{study}], or nothing learned)")
     engines = engines_of(rows)
     fig, axes = plt.subplots(1, len(engines), figsize=(4.2 * len(engines), 3.6), sharey=True,
                              squeeze=False, constrained_layout=True)
-    fig.suptitle("Success under outside forces, pooled over learned policies (Wilson 95% intervals)")
+    fig.suptitle(("Success under execution noise" if study == "stability" else
+                  "Success under outside forces") +
+                 ", pooled over learned policies (Wilson 95% intervals)")
     for ax, engine in zip(axes[0], engines):
         for policy, style in (("dmp", "o-"), ("linear_gaussian", "s--")):
             sums = {}
@@ -882,7 +891,7 @@ def fig_robustness(csv_dir, figures_dir):
         ax.grid(True, color="0.9", linewidth=0.6)
         ax.legend(loc="lower left")
     axes[0][0].set_ylabel("success rate")
-    return save(fig, figures_dir, "robustness.png")
+    return save(fig, figures_dir, f"{study}.png")
 
 
 def fig_sensitivity(csv_dir, figures_dir):
@@ -928,6 +937,59 @@ def fig_sensitivity(csv_dir, figures_dir):
     return save(fig, figures_dir, "sensitivity.png")
 
 
+def fig_dimensions(csv_dir, figures_dir):
+    """Learned fraction against basis functions per learned DOF (seed section 6), one panel
+    per engine, one colour per learner, one line style per set of learned DOFs, with Wilson
+    95% intervals."""
+    rows = read_csv(os.path.join(csv_dir, "dimensions.csv"),
+                    numeric=("bases", "parameters", "learned"),
+                    text=("group", "backend", "learner", "dofs"))
+    if rows is None:
+        raise Skip("no csv/dimensions.csv (the suite has no [dimensions])")
+    engines = engines_of(rows)
+    bases = sorted({r["bases"] for r in rows})
+    dof_sets = sorted({r["dofs"] for r in rows}, key=lambda d: (len(d), d))
+    styles = ["-", "--", ":", "-."]
+    fig, axes = plt.subplots(1, len(engines), figsize=(max(6.0, 4.6 * len(engines)), 3.8),
+                             sharey=True, squeeze=False, constrained_layout=True)
+    fig.suptitle("Runs that learned against p, the basis functions per learned DOF\n"
+                 "(Wilson 95% intervals; line style: the learned DOFs)")
+    for ax, engine in zip(axes[0], engines):
+        learners = ordered([r["learner"] for r in rows if r["backend"] == engine], LEARNER_ORDER)
+        cases = [(lr, d) for lr in learners for d in dof_sets]
+        shift = 0.06  # in log10(p): keeps the intervals of one p apart
+        for c, (learner, dofs) in enumerate(cases):
+            xs, rate, lo, hi = [], [], [], []
+            for p in bases:
+                runs = [r for r in rows if r["backend"] == engine and r["learner"] == learner
+                        and r["dofs"] == dofs and r["bases"] == p]
+                if not runs:
+                    continue
+                k, n = sum(r["learned"] for r in runs), len(runs)
+                xs.append(p * 10 ** ((c - (len(cases) - 1) / 2) * shift / max(1, len(cases) - 1)))
+                rate.append(k / n)
+                low, high = wilson(k, n)
+                lo.append(k / n - low)
+                hi.append(high - k / n)
+            if xs:
+                ax.errorbar(xs, rate, yerr=[lo, hi], fmt="o", capsize=3,
+                            linestyle=styles[dof_sets.index(dofs) % len(styles)],
+                            color=LEARNER_COLOUR.get(learner, "tab:gray"),
+                            label=f"{LEARNER_LABEL.get(learner, learner)}, {dofs.replace('+', ', ')}")
+        ax.set_xscale("log")
+        ax.set_xticks(bases)
+        ax.set_xticklabels([str(p) for p in bases])
+        ax.minorticks_off()
+        ax.set_title(engine)
+        ax.set_xlabel("basis functions per learned DOF, p")
+        ax.axhline(0.5, color="0.6", linewidth=0.8)
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(True, color="0.9", linewidth=0.6)
+        ax.legend(loc="best", fontsize=7)
+    axes[0][0].set_ylabel("fraction of runs that learned")
+    return save(fig, figures_dir, "dimensions.png")
+
+
 FIGURES = [
     ("fig1_filmstrip.png", fig_filmstrip, ()),
     ("fig2_fd.png", fig_value_arrows, ("fd", 2, "FD gradient")),
@@ -938,7 +1000,9 @@ FIGURES = [
     ("transfer_reference.png", fig_transfer, ("reference",)),
     ("refinement.png", fig_refinement, ()),
     ("robustness.png", fig_robustness, ()),
+    ("stability.png", fig_robustness, ("stability",)),
     ("sensitivity.png", fig_sensitivity, ()),
+    ("dimensions.png", fig_dimensions, ()),
 ]
 
 

@@ -302,6 +302,33 @@ std::optional<std::vector<std::vector<double>>> ExperimentFile::real_rows(const 
   return out;
 }
 
+std::optional<std::vector<std::vector<std::string>>> ExperimentFile::string_rows(
+    const std::string& table, const std::string& key) const {
+  const toml::table* t = find_table(impl_->root, table);
+  if (t == nullptr || !t->contains(key)) return std::nullopt;
+  const auto fail = [&] {
+    return InputError(fmt::format(
+        "{}'{}' must be a non-empty array of non-empty arrays of strings, e.g. [[\"y\", "
+        "\"theta\"]]",
+        where(table, key), qualified(table, key)));
+  };
+  const toml::array* rows = t->get_as<toml::array>(key);
+  if (rows == nullptr || rows->empty()) throw fail();
+  std::vector<std::vector<std::string>> out;
+  for (const toml::node& row : *rows) {
+    const toml::array* values = row.as_array();
+    if (values == nullptr || values->empty()) throw fail();
+    std::vector<std::string> names;
+    for (const toml::node& n : *values) {
+      const auto* s = n.as_string();
+      if (s == nullptr) throw fail();
+      names.push_back(s->get());
+    }
+    out.push_back(std::move(names));
+  }
+  return out;
+}
+
 std::optional<std::vector<double>> ExperimentFile::reals(const std::string& table,
                                                          const std::string& key) const {
   const toml::table* t = find_table(impl_->root, table);

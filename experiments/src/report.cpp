@@ -744,6 +744,18 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
   }
   figures.emplace_back("transfer.png",
                        "transfer: success of a policy learned on one engine on another");
+  // the seed's section 6, when the suite has those studies
+  figures.emplace_back("robustness.png",
+                       "section 6: success of the learned policies under the [robustness] "
+                       "disturbances, against their magnitude");
+  figures.emplace_back("stability.png",
+                       "section 6: success of the learned policies under the [stability] "
+                       "execution noise, against its σ");
+  figures.emplace_back("sensitivity.png",
+                       "section 6: runs that learned from each initial θ₀ ([sensitivity])");
+  figures.emplace_back("dimensions.png",
+                       "section 6: runs that learned against basis functions per learned DOF "
+                       "([dimensions])");
   for (const auto& [file, caption] : figures) {
     if (fs::exists(fs::path(in.figures_dir) / file)) {
       line(fmt::format("![{}](figures/{})", caption, file));
@@ -869,27 +881,26 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
            : h == 0.0    ? std::string("below the grid")
                          : fmt::format("{:.3g}", h);
   };
-  if (in.robustness) {
-    line(in.robustness_noise ? "## Stability under execution noise (the seed's section 6)"
-                             : "## Robustness to pushes (the seed's section 6)");
+  for (const ReportDisturbance& study : in.disturbances) {
+    line(study.noise ? "## Stability under execution noise (the seed's section 6)"
+                     : "## Robustness to pushes (the seed's section 6)");
     line();
-    line(
-        "Learned policies (every learned run of the groups in [robustness]) rerun on their own "
-        "engine, noise-free, under " +
-        in.robustness_text +
-        ". Success per magnitude pooled over the learned runs of one policy kind, with its "
-        "Wilson 95% interval; the 50% magnitude is where the pooled rate falls to one half "
-        "(linear between magnitudes). Data: `csv/robustness.csv`; figure: "
-        "`figures/robustness.png`.");
+    line(fmt::format(
+        "Learned policies (every learned run of the groups in [{}]) rerun on their own "
+        "engine, noise-free, under {}. Success per magnitude pooled over the learned runs of "
+        "one policy kind, with its Wilson 95% interval; the 50% magnitude is where the pooled "
+        "rate falls to one half (linear between magnitudes). Data: `csv/{}.csv`; figure: "
+        "`figures/{}.png`.",
+        study.table, study.text, study.table, study.table));
     line();
     line("| engine | policy | runs | magnitude: successes / episodes [Wilson 95%] | 50% at |");
     line("|---|---|---|---|---|");
     for (const std::string& b : in.backends) {
       std::map<std::string, std::vector<std::array<double, 4>>> curves;  // m, k, n, runs
       for (const auto& row : store.query(fmt::format(
-               "SELECT policy, magnitude, sum(successes), sum(samples), count(*) FROM robustness "
-               "WHERE backend = '{}' GROUP BY policy, magnitude ORDER BY policy, magnitude",
-               b))) {
+               "SELECT policy, magnitude, sum(successes), sum(samples), count(*) FROM {} WHERE "
+               "backend = '{}' GROUP BY policy, magnitude ORDER BY policy, magnitude",
+               study.table, b))) {
         curves[row[0]].push_back(
             {std::stod(row[1]), std::stod(row[2]), std::stod(row[3]), std::stod(row[4])});
       }
@@ -907,7 +918,7 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
         half[policy] = half_success_magnitude(ms, rates);
         line(fmt::format("| {} | {} | {:.0f} | {} | {} |", b, policy, points.front()[3], cells,
                          half_text(half[policy])));
-        if (in.robustness_noise) {
+        if (study.noise) {
           // "very unstable": already the grid's smallest noise above zero halves success
           const auto small =
               std::find_if(points.begin(), points.end(), [](const auto& p) { return p[0] > 0.0; });
@@ -946,10 +957,11 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
                                                                    : "inconclusive";
         robustness_claims.push_back(fmt::format(
             "- **{}, section 6: \"the linear stochastic policy is much better suited for the "
-            "task … no matter what outside forces interact with the system\"** — {}. 50% "
-            "success at: linear {}, DMP {} (a verdict needs the Wilson intervals apart at some "
-            "magnitude, and never the other way).",
-            b, verdict, half_text(half["linear_gaussian"]), half_text(half["dmp"])));
+            "task … no matter what outside forces interact with the system\"** — {} under {}. "
+            "50% success at: linear {}, DMP {} (a verdict needs the Wilson intervals apart at "
+            "some magnitude, and never the other way).",
+            b, verdict, study.noise ? "execution noise" : "pushes",
+            half_text(half["linear_gaussian"]), half_text(half["dmp"])));
       }
     }
     line();
@@ -1026,6 +1038,105 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
             backend, group, learner, verdict, indices.size()));
       }
     }
+    line();
+  }
+
+  // seed section 6: "could not learn higher-dimensional parameters"
+  if (in.dimensions) {
+    line("## Higher-dimensional policies (the seed's section 6)");
+    line();
+    line(
+        "The learning runs of the [dimensions] group again with p basis functions per learned "
+        "DOF (spread evenly in time, every weight starting at the group's θ₀ value) and with "
+        "each set of learned DOFs, on every engine, learner and seed, within the group's "
+        "budget of iterations. Per cell: runs that learned / runs, and the median rollouts to "
+        "the first success among them. Runs of one cell with identical results (learned, "
+        "iterations, final cost) count once: a learner whose rollouts are noise-free (FD) "
+        "repeats one run for every seed, and repeats are not independent trials (\"×k\" "
+        "says k seeds gave it). With x learned, the peg's x forcing is scaled by |x₀ − g_x|, "
+        "0 on the seed task, so x's weights do not move the peg: they test how a learner "
+        "copes with parameters that do nothing (REINFORCE's action noise on x still pushes "
+        "it). The claim **does not agree** on an engine and learner when at the largest p "
+        "the distinct runs of every DOF set pooled have a Wilson 95% interval above one half "
+        "(it learns at the highest dimension), **agrees** when that interval lies below one "
+        "half, and is inconclusive else. Data: `csv/dimensions.csv`; figure: "
+        "`figures/dimensions.png`.");
+    line();
+    const auto bases_rows = store.query("SELECT DISTINCT bases FROM dimensions ORDER BY bases");
+    std::string header = "| engine | learner | learned DOFs (parameters at the largest p) |";
+    std::string rule = "|---|---|---|";
+    for (const auto& b : bases_rows) {
+      header += fmt::format(" p = {} |", b[0]);
+      rule += "---|";
+    }
+    line(header);
+    line(rule);
+    const std::string largest = bases_rows.empty() ? "0" : bases_rows.back()[0];
+    // (learned, distinct runs, seeds, rollouts to success of the distinct learned runs)
+    struct Cell {
+      int learned = 0, runs = 0, seeds = 0;
+      std::vector<double> to_success;
+    };
+    const auto cell_of = [&](const std::string& where) {
+      Cell c;
+      for (const auto& r : store.query(
+               "SELECT learned, rollouts_to_success, count(*) FROM dimensions WHERE " + where +
+               " GROUP BY dofs, learned, rollouts_to_success, iterations, final_noise_free_cost")) {
+        ++c.runs;
+        c.seeds += std::stoi(r[2]);
+        if (r[0] == "1") {
+          ++c.learned;
+          c.to_success.push_back(number(r[1]));
+        }
+      }
+      return c;
+    };
+    std::vector<std::string> verdict_lines;
+    for (const std::string& b : in.backends) {
+      for (const auto& learner_row : store.query(fmt::format(
+               "SELECT DISTINCT learner FROM dimensions WHERE backend = '{}' ORDER BY learner",
+               b))) {
+        const std::string& learner = learner_row[0];
+        for (const auto& dofs_row : store.query(fmt::format(
+                 "SELECT dofs, max(parameters) FROM dimensions WHERE backend = '{}' AND "
+                 "learner = '{}' GROUP BY dofs ORDER BY length(dofs), dofs",
+                 b, learner))) {
+          std::string row =
+              fmt::format("| {} | {} | {} ({}) |", b, learner, dofs_row[0], dofs_row[1]);
+          for (const auto& base : bases_rows) {
+            const Cell c = cell_of(
+                fmt::format("backend = '{}' AND learner = '{}' AND dofs = '{}' AND bases = {}", b,
+                            learner, dofs_row[0], base[0]));
+            if (c.runs == 0) {
+              row += " – |";
+              continue;
+            }
+            row += fmt::format(
+                " {}/{}{}, {} |", c.learned, c.runs,
+                c.runs < c.seeds ? fmt::format(" (×{})", c.seeds / c.runs) : "",
+                c.to_success.empty() ? "–" : fmt::format("{:.0f}", quantile(c.to_success, 0.5)));
+          }
+          line(row);
+        }
+        const Cell pooled = cell_of(
+            fmt::format("backend = '{}' AND learner = '{}' AND bases = {}", b, learner, largest));
+        const auto [lo, hi] = wilson_interval(pooled.learned, pooled.runs);
+        const std::string verdict = lo > 0.5   ? "does not agree"
+                                    : hi < 0.5 ? "agrees"
+                                               : "inconclusive";
+        verdict_lines.push_back(
+            fmt::format("- {}, {}: at p = {}, {}/{} distinct runs learned "
+                        "[{:.2f}, {:.2f}] — {}",
+                        b, learner, largest, pooled.learned, pooled.runs, lo, hi, verdict));
+        robustness_claims.push_back(fmt::format(
+            "- **{}, {}, section 6: \"the methods could not learn higher-dimensional "
+            "parameters\"** — {} (p = {}: {}/{} distinct runs learned, \"Higher-dimensional "
+            "policies\").",
+            b, learner, verdict, largest, pooled.learned, pooled.runs));
+      }
+    }
+    line();
+    for (const std::string& v : verdict_lines) line(v);
     line();
   }
 

@@ -16,7 +16,8 @@ namespace peglab {
 
 std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
                                                      const std::string& t,
-                                                     const std::vector<std::string>& other_keys) {
+                                                     const std::vector<std::string>& other_keys,
+                                                     const std::string& default_kind) {
   if (!file.has_table(t)) return std::nullopt;
   file.require_leaf(t);
   std::vector<std::string> keys = {"kind",   "magnitudes", "duration", "direction", "timing",
@@ -24,7 +25,7 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
   keys.insert(keys.end(), other_keys.begin(), other_keys.end());
   file.require_keys_in(t, keys);
   DisturbanceSpec spec;
-  const std::string kind = file.string(t, "kind").value_or("impulse");
+  const std::string kind = file.string(t, "kind").value_or(default_kind);
   if (kind != "impulse" && kind != "force" && kind != "noise") {
     throw InputError(file.where(t, "kind") +
                      "kind must be \"impulse\" (a velocity change, "

@@ -56,8 +56,14 @@ CREATE TABLE IF NOT EXISTS probes(backend TEXT, theta_y REAL, theta_theta REAL,
 CREATE TABLE IF NOT EXISTS robustness(grp TEXT, policy TEXT, backend TEXT, learner TEXT,
   seed INTEGER, magnitude REAL, samples INTEGER, successes INTEGER, diverged INTEGER,
   PRIMARY KEY(grp, backend, learner, seed, magnitude));
+CREATE TABLE IF NOT EXISTS stability(grp TEXT, policy TEXT, backend TEXT, learner TEXT,
+  seed INTEGER, magnitude REAL, samples INTEGER, successes INTEGER, diverged INTEGER,
+  PRIMARY KEY(grp, backend, learner, seed, magnitude));
 CREATE TABLE IF NOT EXISTS sensitivity(key TEXT PRIMARY KEY, grp TEXT, policy TEXT,
   backend TEXT, learner TEXT, seed INTEGER, point INTEGER, theta0 TEXT, learned INTEGER,
+  rollouts_to_success INTEGER, iterations INTEGER, final_noise_free_cost REAL);
+CREATE TABLE IF NOT EXISTS dimensions(key TEXT PRIMARY KEY, grp TEXT, backend TEXT,
+  learner TEXT, seed INTEGER, bases INTEGER, dofs TEXT, parameters INTEGER, learned INTEGER,
   rollouts_to_success INTEGER, iterations INTEGER, final_noise_free_cost REAL);
 CREATE TABLE IF NOT EXISTS filmstrip(backend TEXT, learner TEXT, seed INTEGER, step INTEGER,
   x REAL, y REAL, theta REAL, diverged INTEGER, PRIMARY KEY(backend, step));

@@ -76,6 +76,115 @@ void require_unique(const ExperimentFile& file, const std::string& table, const 
   }
 }
 
+// The learners, seeds and max_iterations keys of [sensitivity] and [dimensions]
+RerunSettings load_rerun_settings(const Catalog& catalog, const ExperimentFile& file,
+                                  const std::string& table) {
+  RerunSettings r;
+  r.learners = file.strings(table, "learners").value_or(std::vector<std::string>{});
+  for (const std::string& l : r.learners) {
+    if (catalog.learners.find(l) == nullptr) {
+      throw InputError(file.where(table, "learners") + "unknown learner '" + l +
+                       "'; known learners: " + catalog.learners.known_names());
+    }
+  }
+  require_unique(file, table, "learners", r.learners);
+  for (const std::int64_t s : file.integers(table, "seeds").value_or(std::vector<std::int64_t>{})) {
+    if (s < 0) throw InputError(file.where(table, "seeds") + "seeds must be >= 0");
+    r.seeds.push_back(static_cast<std::uint64_t>(s));
+  }
+  require_unique(file, table, "seeds", r.seeds);
+  if (auto n = file.integer(table, "max_iterations")) {
+    if (*n < 1 || *n > 1000000) {
+      throw InputError(file.where(table, "max_iterations") +
+                       "'max_iterations' must be in [1, 1000000]");
+    }
+    r.max_iterations = static_cast<int>(*n);
+  }
+  return r;
+}
+
+// [dimensions] (seed section 6, "could not learn higher-dimensional parameters"): one
+// DMP group's learning runs again with `bases` basis functions per learned DOF and with
+// each set of learned DOFs in `dofs`. Each cell reloads the group's experiment file and
+// applies the group's sets, then policy.basis_count and experiment.learned_dofs, so an
+// error in a cell names the [dimensions] key that made it.
+void load_dimensions(const Catalog& catalog, const ExperimentFile& file, SuiteSpec& spec) {
+  const auto name = file.string("dimensions", "group");
+  if (!name) {
+    throw InputError(file.where("dimensions", "") +
+                     "[dimensions] needs 'group', the DMP learning group to run again");
+  }
+  const auto g = std::find_if(spec.groups.begin(), spec.groups.end(),
+                              [&](const LearningGroup& l) { return l.name == *name; });
+  if (g == spec.groups.end()) {
+    throw InputError(file.where("dimensions", "group") + "no [learning." + *name +
+                     "] in this suite");
+  }
+  if (g->base.policy_name != "dmp") {
+    throw InputError(file.where("dimensions", "group") + "[learning." + *name + "] learns a " +
+                     g->base.policy_name +
+                     " policy: [dimensions] varies a DMP's basis functions and learned DOFs");
+  }
+  const auto bases = file.integers("dimensions", "bases");
+  if (!bases || bases->empty()) {
+    throw InputError(file.where("dimensions", bases ? "bases" : "") +
+                     "'bases' must list the numbers of basis functions per learned DOF, e.g. "
+                     "bases = [1, 3, 5, 10]");
+  }
+  for (const std::int64_t p : *bases) {
+    if (p < 1 || p > 100) {
+      throw InputError(file.where("dimensions", "bases") +
+                       fmt::format("{} basis functions: each must be in [1, 100]", p));
+    }
+  }
+  require_unique(file, "dimensions", "bases", *bases);
+  const std::vector<std::vector<std::string>> dof_sets =
+      file.string_rows("dimensions", "dofs")
+          .value_or(std::vector<std::vector<std::string>>{
+              g->experiment->strings("experiment", "learned_dofs")
+                  .value_or(std::vector<std::string>{"y", "theta"})});
+  for (std::size_t i = 0; i < dof_sets.size(); ++i) {
+    if (std::find(dof_sets.begin(), dof_sets.begin() + static_cast<std::ptrdiff_t>(i),
+                  dof_sets[i]) != dof_sets.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError(file.where("dimensions", "dofs") + "'dofs' lists one set of DOFs twice");
+    }
+  }
+  spec.dimension_runs = load_rerun_settings(catalog, file, "dimensions");
+  const std::vector<std::string>& learners = spec.dimension_runs.learners_of(*g);
+  // "table.key=value" changes of the group's experiment for these runs only
+  const std::vector<std::string> sets =
+      file.strings("dimensions", "sets").value_or(std::vector<std::string>{});
+  const std::string at = file.where("dimensions", "");  // "<suite file>:<line>: "
+  const std::string origin = at.substr(0, at.size() - 2);
+  for (const std::int64_t p : *bases) {
+    for (const std::vector<std::string>& dofs : dof_sets) {
+      DimensionCell cell;
+      cell.bases = static_cast<int>(p);
+      cell.dofs = dofs;
+      cell.group.name = g->name;
+      cell.group.experiment_path = g->experiment_path;
+      cell.group.learners = learners;
+      cell.group.sets = g->sets;
+      cell.group.sets.insert(cell.group.sets.end(), sets.begin(), sets.end());
+      std::string list;
+      for (const std::string& d : dofs) list += (list.empty() ? "\"" : ", \"") + d + "\"";
+      cell.group.sets.push_back(fmt::format("policy.basis_count={}", p));
+      cell.group.sets.push_back("experiment.learned_dofs=[" + list + "]");
+      cell.group.experiment =
+          std::make_shared<ExperimentFile>(ExperimentFile::load(g->experiment_path));
+      for (const std::string& assignment : cell.group.sets) {
+        cell.group.experiment->set(assignment, origin + ": [dimensions] cell '" + assignment + "'");
+      }
+      cell.group.base = load_learning_problem(catalog, *cell.group.experiment);
+      cell.group.base.max_iterations = spec.dimension_runs.max_iterations > 0
+                                           ? spec.dimension_runs.max_iterations
+                                           : g->base.max_iterations;
+      spec.dimension_cells.push_back(std::move(cell));
+    }
+  }
+  spec.dimensions = true;
+}
+
 SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   SuiteSpec spec;
   spec.path = path;
@@ -83,10 +192,11 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
   const ExperimentFile file = ExperimentFile::parse(spec.text, path);
   const fs::path folder = fs::path(path).parent_path();
   file.require_subtables_in("", {"suite", "learning", "landscape", "refinement", "filmstrip",
-                                 "robustness", "sensitivity"});
+                                 "robustness", "stability", "sensitivity", "dimensions"});
   file.require_keys_in("", {});
   file.require_keys_in("learning", {});
-  for (const char* table : {"suite", "landscape", "filmstrip", "refinement", "sensitivity"}) {
+  for (const char* table :
+       {"suite", "landscape", "filmstrip", "refinement", "sensitivity", "dimensions"}) {
     file.require_leaf(table);
   }
   file.require_keys_in("suite", {"description", "backends", "seeds", "plugins"});
@@ -94,7 +204,9 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                        {"experiment", "theta_y", "theta_theta", "granularity", "arrow_granularity",
                         "arrow_rollouts", "arrow_variance", "arrow_learners"});
   file.require_keys_in("filmstrip", {"group", "frames"});
-  file.require_keys_in("sensitivity", {"groups", "initial"});
+  file.require_keys_in("sensitivity", {"groups", "initial", "learners", "seeds", "max_iterations"});
+  file.require_keys_in("dimensions",
+                       {"group", "bases", "dofs", "learners", "seeds", "max_iterations", "sets"});
   file.require_keys_in("refinement",
                        {"experiment", "substeps", "points", "tolerance", "perturb", "samples",
                         "reference_substeps", "landscape_substeps", "probe_samples"});
@@ -351,19 +463,30 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
       }
     }
   }
-  if (const auto pushes = load_disturbance_spec(file, "robustness", {"groups"})) {
-    spec.robustness = true;
-    spec.pushes = *pushes;
+  // seed section 6: [robustness] (pushes; any kind) and [stability] (execution noise)
+  for (const char* table : {"robustness", "stability"}) {
+    const bool noise_only = std::string(table) == "stability";
+    if (noise_only && file.has_key(table, "kind") && file.string(table, "kind") != "noise") {
+      throw InputError(file.where(table, "kind") +
+                       "[stability] is execution noise: kind must be \"noise\" (or left out); "
+                       "pushes go in [robustness]");
+    }
+    const auto pushes =
+        load_disturbance_spec(file, table, {"groups"}, noise_only ? "noise" : "impulse");
+    if (!pushes) continue;
+    DisturbanceStudy study;
+    study.table = table;
+    study.pushes = *pushes;
     std::vector<std::string> all;
     for (const LearningGroup& g : spec.groups) all.push_back(g.name);
-    spec.robustness_groups = file.strings("robustness", "groups").value_or(all);
-    for (const std::string& name : spec.robustness_groups) {
+    study.groups = file.strings(table, "groups").value_or(all);
+    for (const std::string& name : study.groups) {
       if (std::find(all.begin(), all.end(), name) == all.end()) {
-        throw InputError(file.where("robustness", "groups") + "no [learning." + name +
-                         "] in this suite");
+        throw InputError(file.where(table, "groups") + "no [learning." + name + "] in this suite");
       }
     }
-    require_unique(file, "robustness", "groups", spec.robustness_groups);
+    require_unique(file, table, "groups", study.groups);
+    spec.disturbance_studies.push_back(std::move(study));
   }
   if (file.has_table("sensitivity")) {
     // seed section 6, "very sensitive to the initial parameters": each group's learning
@@ -400,6 +523,7 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
                                    "{} numbers), e.g. initial = [[0.0, 0.0], [1.0, 0.0]]",
                                    width));
     }
+    spec.sensitivity_runs = load_rerun_settings(catalog, file, "sensitivity");
     constexpr std::size_t kMaxInitialPoints = 1000;
     if (rows->size() > kMaxInitialPoints) {
       throw InputError(
@@ -410,6 +534,7 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
       spec.initial_points.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()));
     }
   }
+  if (file.has_table("dimensions")) load_dimensions(catalog, file, spec);
   // Fig. 1 draws one moving body (the actuated one) among the fixed ones, so by default the
   // first group whose task tracks no other body; a named group tracking more is refused
   const auto one_moving_body = [](const LearningGroup& g) {
@@ -564,6 +689,9 @@ Unit sensitivity_unit(const Catalog& catalog, const SuiteSpec& spec, const Learn
   u.kind = "sensitivity";
   LearningProblem problem = run_problem(catalog, g, backend, learner, seed);
   problem.initial = spec.initial_points[index];
+  if (spec.sensitivity_runs.max_iterations > 0) {
+    problem.max_iterations = spec.sensitivity_runs.max_iterations;
+  }
   u.run = [problem = std::move(problem), key = u.key, group = g.name,
            index]() -> std::vector<StoreRows> {
     const LearningResult r = run_learning(problem, {}, &g_stop);
@@ -576,6 +704,34 @@ Unit sensitivity_unit(const Catalog& catalog, const SuiteSpec& spec, const Learn
                         join_theta(problem.initial), static_cast<long long>(r.learned),
                         first ? StoreValue{static_cast<long long>(first->rollouts)} : StoreValue{},
                         static_cast<long long>(last.iteration), last.noise_free_cost}}}};
+  };
+  return u;
+}
+
+// Seed section 6: a [dimensions] cell's learning run. The streams are those of the
+// learning run with this seed: at the group's own bases and DOFs it is the learning run.
+Unit dimension_unit(const Catalog& catalog, const DimensionCell& cell, const std::string& backend,
+                    const std::string& learner, std::uint64_t seed) {
+  Unit u;
+  std::string dofs;
+  for (const std::string& d : cell.dofs) dofs += (dofs.empty() ? "" : "+") + d;
+  u.key = fmt::format("dimensions/{}/{}/{}/{}/{}/{}", cell.group.name, cell.bases, dofs, backend,
+                      learner, seed);
+  u.kind = "dimensions";
+  LearningProblem problem = run_problem(catalog, cell.group, backend, learner, seed);
+  u.run = [problem = std::move(problem), key = u.key, group = cell.group.name, bases = cell.bases,
+           dofs]() -> std::vector<StoreRows> {
+    const LearningResult r = run_learning(problem, {}, &g_stop);
+    if (r.stopped) return {};
+    const IterationRecord& last = r.records.back();
+    const IterationRecord* first = r.first_success();
+    return {StoreRows{
+        "dimensions",
+        {{key, group, problem.backend_name, problem.learner_name,
+          static_cast<long long>(problem.seed), static_cast<long long>(bases), dofs,
+          static_cast<long long>(problem.initial.size()), static_cast<long long>(r.learned),
+          first ? StoreValue{static_cast<long long>(first->rollouts)} : StoreValue{},
+          static_cast<long long>(last.iteration), last.noise_free_cost}}}};
   };
   return u;
 }
@@ -792,25 +948,26 @@ Unit filmstrip_unit(const Catalog& catalog, const SuiteSpec& spec, const Learnin
   return u;
 }
 
-// Seed section 6: a learned policy on its own engine under the [robustness] pushes, every
-// magnitude, the same draws (common random numbers) for every policy and engine
-Unit robustness_unit(const Catalog& catalog, const SuiteSpec& spec, const LearningGroup& g,
-                     const std::string& backend, const std::string& learner, std::uint64_t seed,
-                     const ResultStore& store) {
+// Seed section 6: a learned policy on its own engine under the disturbances of a
+// [robustness] or [stability] study, every magnitude, the same draws (common random
+// numbers) for every policy and engine
+Unit disturbance_unit(const Catalog& catalog, const DisturbanceStudy& study, const LearningGroup& g,
+                      const std::string& backend, const std::string& learner, std::uint64_t seed,
+                      const ResultStore& store) {
   Unit u;
-  u.key = fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed);
-  u.kind = "robustness";
+  u.key = fmt::format("{}/{}/{}/{}/{}", study.table, g.name, backend, learner, seed);
+  u.kind = study.table;
   const auto [theta, learned] = learned_run(store, g.name, backend, learner, seed, u.kind);
   LearningProblem problem = with_learner(g.base, *g.experiment, learner);
-  u.run = [&catalog, &spec, problem = std::move(problem), theta, learned, group = g.name, backend,
+  u.run = [&catalog, &study, problem = std::move(problem), theta, learned, group = g.name, backend,
            learner, seed]() -> std::vector<StoreRows> {
-    StoreRows rows{"robustness", {}};
+    StoreRows rows{study.table, {}};
     if (!learned) return {rows};  // only policies that learned the task
     ProblemRollouts rollouts(problem, &catalog.backends.at(backend));
-    for (const double magnitude : spec.pushes.magnitudes) {
+    for (const double magnitude : study.pushes.magnitudes) {
       long long successes = 0, diverged = 0;
-      for (int j = 0; j < spec.pushes.samples; ++j) {
-        rollouts.set_disturbances(draw_disturbances(spec.pushes, magnitude, j,
+      for (int j = 0; j < study.pushes.samples; ++j) {
+        rollouts.set_disturbances(draw_disturbances(study.pushes, magnitude, j,
                                                     problem.task->episode().horizon,
                                                     problem.task->episode().control_period));
         (void)rollouts.run(theta, StreamKey{seed}, true);
@@ -819,7 +976,7 @@ Unit robustness_unit(const Catalog& catalog, const SuiteSpec& spec, const Learni
       }
       rows.rows.push_back({group, problem.policy_name, backend, learner,
                            static_cast<long long>(seed), magnitude,
-                           static_cast<long long>(spec.pushes.samples), successes, diverged});
+                           static_cast<long long>(study.pushes.samples), successes, diverged});
     }
     return {rows};
   };
@@ -1077,11 +1234,19 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
         "backend, learner, point, seed",
         (csv / "sensitivity.csv").string());
   }
-  if (spec.robustness) {
+  if (spec.dimensions) {
+    store.export_csv(
+        "SELECT grp AS \"group\", backend, learner, bases, dofs, parameters, seed, learned, "
+        "rollouts_to_success, iterations, final_noise_free_cost FROM dimensions ORDER BY grp, "
+        "backend, learner, bases, length(dofs), dofs, seed",
+        (csv / "dimensions.csv").string());
+  }
+  for (const DisturbanceStudy& study : spec.disturbance_studies) {
     store.export_csv(
         "SELECT grp AS \"group\", policy, backend, learner, seed, magnitude, samples, "
-        "successes, diverged FROM robustness ORDER BY grp, backend, learner, seed, magnitude",
-        (csv / "robustness.csv").string());
+        "successes, diverged FROM " +
+            study.table + " ORDER BY grp, backend, learner, seed, magnitude",
+        (csv / (study.table + ".csv")).string());
   }
   store.export_csv(
       "SELECT grp AS \"group\", backend, policy, learner, seed, iteration, rollouts, "
@@ -1316,14 +1481,30 @@ std::vector<Unit> plan_independent(const Catalog& catalog, const SuiteSpec& spec
   for (const std::string& name : spec.sensitivity_groups) {
     const LearningGroup& g = *std::find_if(spec.groups.begin(), spec.groups.end(),
                                            [&](const LearningGroup& l) { return l.name == name; });
+    const RerunSettings& runs = spec.sensitivity_runs;
+    const double budget = runs.max_iterations > 0
+                              ? static_cast<double>(runs.max_iterations) / g.base.max_iterations
+                              : 1.0;
     for (std::size_t i = 0; i < spec.initial_points.size(); ++i) {
       for (const std::string& backend : spec.backends) {
-        for (const std::string& learner : g.learners) {
-          const double cost = learning_cost(g, learner);
-          for (std::uint64_t seed : spec.seeds) {
+        for (const std::string& learner : runs.learners_of(g)) {
+          const double cost = budget * learning_cost(g, learner);
+          for (std::uint64_t seed : runs.seeds.empty() ? spec.seeds : runs.seeds) {
             units.push_back(sensitivity_unit(catalog, spec, g, backend, learner, seed, i));
             units.back().expected_cost = cost;
           }
+        }
+      }
+    }
+  }
+  for (const DimensionCell& cell : spec.dimension_cells) {
+    for (const std::string& backend : spec.backends) {
+      for (const std::string& learner : cell.group.learners) {
+        const double cost = learning_cost(cell.group, learner);
+        const RerunSettings& runs = spec.dimension_runs;
+        for (std::uint64_t seed : runs.seeds.empty() ? spec.seeds : runs.seeds) {
+          units.push_back(dimension_unit(catalog, cell, backend, learner, seed));
+          units.back().expected_cost = cost;
         }
       }
     }
@@ -1371,9 +1552,10 @@ namespace {
 bool probing(const SuiteSpec& spec) {
   return spec.landscape.enabled && spec.refinement.enabled && spec.refinement.probe_samples > 0;
 }
-bool robust(const SuiteSpec& spec, const LearningGroup& g) {
-  return spec.robustness &&
-         std::count(spec.robustness_groups.begin(), spec.robustness_groups.end(), g.name) > 0;
+long disturbance_runs(const SuiteSpec& spec, const LearningGroup& g) {
+  return static_cast<long>(
+      std::count_if(spec.disturbance_studies.begin(), spec.disturbance_studies.end(),
+                    [&](const DisturbanceStudy& d) { return d.covers(g.name); }));
 }
 }  // namespace
 
@@ -1382,7 +1564,7 @@ long dependent_count(const SuiteSpec& spec) {
   for (const LearningGroup& g : spec.groups) {
     const long runs =
         static_cast<long>(spec.backends.size() * g.learners.size() * spec.seeds.size());
-    n += runs + (robust(spec, g) ? runs : 0);
+    n += runs * (1 + disturbance_runs(spec, g));
   }
   n += probing(spec) ? static_cast<long>(spec.backends.size()) : 0;
   return n + (spec.filmstrip_group.empty() ? 0 : static_cast<long>(spec.backends.size()));
@@ -1418,17 +1600,19 @@ std::vector<Unit> plan_dependent(const Catalog& catalog, const SuiteSpec& spec,
       }
     }
   }
-  for (const LearningGroup& g : spec.groups) {
-    if (!robust(spec, g)) continue;
-    const double cost = static_cast<double>(spec.pushes.magnitudes.size()) * spec.pushes.samples *
-                        episode_cost(g.base);
-    for (const std::string& backend : spec.backends) {
-      for (const std::string& learner : g.learners) {
-        for (std::uint64_t seed : spec.seeds) {
-          if (!finished.count(
-                  fmt::format("robustness/{}/{}/{}/{}", g.name, backend, learner, seed))) {
-            units.push_back(robustness_unit(catalog, spec, g, backend, learner, seed, store));
-            units.back().expected_cost = cost;
+  for (const DisturbanceStudy& study : spec.disturbance_studies) {
+    for (const LearningGroup& g : spec.groups) {
+      if (!study.covers(g.name)) continue;
+      const double cost = static_cast<double>(study.pushes.magnitudes.size()) *
+                          study.pushes.samples * episode_cost(g.base);
+      for (const std::string& backend : spec.backends) {
+        for (const std::string& learner : g.learners) {
+          for (std::uint64_t seed : spec.seeds) {
+            if (!finished.count(
+                    fmt::format("{}/{}/{}/{}/{}", study.table, g.name, backend, learner, seed))) {
+              units.push_back(disturbance_unit(catalog, study, g, backend, learner, seed, store));
+              units.back().expected_cost = cost;
+            }
           }
         }
       }
@@ -1468,7 +1652,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
     }
     fmt::print(stderr,
                "{}: and {} runs built from these runs' results (transfer, filmstrip, "
-               "robustness, probes)\n",
+               "robustness, stability, probes)\n",
                spec.path, dependent_count(spec));
     return 0;
   }
@@ -1630,27 +1814,28 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   }
   inputs.seeds = spec.seeds;
   inputs.sensitivity = spec.sensitivity;
-  inputs.robustness = spec.robustness;
-  if (spec.robustness) {
-    const DisturbanceSpec& d = spec.pushes;
-    inputs.robustness_noise = d.kind == DisturbanceKind::noise;
-    inputs.robustness_text =
-        inputs.robustness_noise
-            ? fmt::format(
-                  "execution noise: at every control step a force with independent N(0, σ²) "
-                  "components along x and y, σ the magnitude [N]; {} episodes per magnitude "
-                  "and learned policy (draw seed {}; the same noise paths for every σ, policy "
-                  "and engine)",
-                  d.samples, d.seed)
-            : fmt::format(
-                  "{} per episode, {}, {} {}..{} s; {} episodes per magnitude and learned "
-                  "policy (draw seed {}; the same draws for every policy and engine)",
-                  d.kind == DisturbanceKind::impulse
-                      ? "velocity impulses [m/s], " + std::to_string(d.count)
-                      : fmt::format("force pulses of {} s [N], {}", d.duration, d.count),
-                  d.lateral ? "lateral (±x)" : "directions uniform on the circle",
-                  d.at_first_contact ? "delay after the first contact" : "at a time in",
-                  d.window_start, d.window_end, d.samples, d.seed);
+  inputs.dimensions = spec.dimensions;
+  for (const DisturbanceStudy& study : spec.disturbance_studies) {
+    const DisturbanceSpec& d = study.pushes;
+    ReportDisturbance& r = inputs.disturbances.emplace_back();
+    r.table = study.table;
+    r.noise = d.kind == DisturbanceKind::noise;
+    r.text = r.noise
+                 ? fmt::format(
+                       "execution noise: at every control step a force with independent N(0, σ²) "
+                       "components along x and y, σ the magnitude [N]; {} episodes per magnitude "
+                       "and learned policy (draw seed {}; the same noise paths for every σ, policy "
+                       "and engine)",
+                       d.samples, d.seed)
+                 : fmt::format(
+                       "{} per episode, {}, {} {}..{} s; {} episodes per magnitude and learned "
+                       "policy (draw seed {}; the same draws for every policy and engine)",
+                       d.kind == DisturbanceKind::impulse
+                           ? "velocity impulses [m/s], " + std::to_string(d.count)
+                           : fmt::format("force pulses of {} s [N], {}", d.duration, d.count),
+                       d.lateral ? "lateral (±x)" : "directions uniform on the circle",
+                       d.at_first_contact ? "delay after the first contact" : "at a time in",
+                       d.window_start, d.window_end, d.samples, d.seed);
   }
   for (const PluginRecord& p : spec.plugins) inputs.plugins.emplace_back(p.path, p.sha256);
   inputs.figures_note = figures_note;

@@ -3,6 +3,7 @@
 // shared by the in-process runner (suite.cpp) and the coordinator and workers that run a
 // suite over several processes (distributed_suite.cpp).
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -59,6 +60,36 @@ struct RefinementSpec {
   int probe_samples = 0;                ///< perturbed reruns of landscape points near a change
 };
 
+// [robustness] (pushes, or any disturbance) or [stability] (execution noise): the learned
+// policies of these groups rerun under these disturbances
+struct DisturbanceStudy {
+  std::string table;  ///< "robustness" or "stability": file table, store table, keys, csv, png
+  std::vector<std::string> groups;
+  DisturbanceSpec pushes;
+  bool covers(const std::string& group) const {
+    return std::find(groups.begin(), groups.end(), group) != groups.end();
+  }
+};
+
+// What a study that reruns learning groups ([sensitivity], [dimensions]) may narrow: its
+// own learners, seeds and budget, so that a suite can afford it beside the groups' runs
+struct RerunSettings {
+  std::vector<std::string> learners;  ///< empty: the group's
+  std::vector<std::uint64_t> seeds;   ///< empty: the suite's
+  int max_iterations = 0;             ///< 0: the group's
+  const std::vector<std::string>& learners_of(const LearningGroup& g) const {
+    return learners.empty() ? g.learners : learners;
+  }
+};
+
+// One cell of [dimensions]: the group's problem with `bases` basis functions per learned
+// DOF and these learned DOFs (the group's file reloaded, its sets and the cell's applied)
+struct DimensionCell {
+  int bases = 1;
+  std::vector<std::string> dofs;  ///< DOF names as in learned_dofs
+  LearningGroup group;            ///< name and learners as the [dimensions] group runs them
+};
+
 struct SuiteSpec {
   std::string path;
   std::string text;  ///< the file's bytes, kept in the store: --resume must match them
@@ -75,14 +106,17 @@ struct SuiteSpec {
   std::vector<std::pair<std::string, std::string>> inputs;
   /// every plugin the catalog loaded (--plugin, PEGLAB_PLUGIN_PATH, files' plugins keys)
   std::vector<PluginRecord> plugins;
-  /// [robustness]: the learned policies of these groups under the pushes of `pushes`
-  bool robustness = false;
-  std::vector<std::string> robustness_groups;
-  DisturbanceSpec pushes;
+  /// [robustness] and [stability]: learned policies under disturbances, in that order
+  std::vector<DisturbanceStudy> disturbance_studies;
   /// [sensitivity]: the learning runs of these groups again from each initial theta
   bool sensitivity = false;
   std::vector<std::string> sensitivity_groups;
   std::vector<Eigen::VectorXd> initial_points;
+  RerunSettings sensitivity_runs;
+  /// [dimensions]: a DMP group's learning runs again per (bases, learned DOFs) cell
+  bool dimensions = false;
+  std::vector<DimensionCell> dimension_cells;
+  RerunSettings dimension_runs;  ///< seeds and budget (the cells hold the learners)
 };
 
 /// One independent piece of a suite: its result rows are committed in one transaction.

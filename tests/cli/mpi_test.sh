@@ -25,7 +25,7 @@ no_python=(--python /bin/false)
 run 0 whole.log "$peglab" suite mini_suite.toml --out whole --jobs 1 "${no_python[@]}"
 run 0 mpi.log "${launcher[@]}" -n 3 "$peglab" suite mini_suite.toml --out mpi "${no_python[@]}"
 grep -q "2 worker processes (MPI)" mpi.log || fail "mpirun -n 3 did not run 2 workers: $(head -3 mpi.log)"
-grep -q "coordinator: 32 units committed" mpi.log || fail "the coordinator did not report its units"
+grep -q "coordinator: 40 units committed" mpi.log || fail "the coordinator did not report its units"
 # both workers ran units, and rank 0 wrote the only store
 grep -q ", rank 1" mpi.log || fail "rank 1 ran no unit"
 grep -q ", rank 2" mpi.log || fail "rank 2 ran no unit"
@@ -48,7 +48,7 @@ same_csvs whole merged "one process vs 3 shards merged"
 PEGLAB_TEST_WORKER_DIE_AFTER=3 run 137 die.log "${launcher[@]}" -x PEGLAB_TEST_WORKER_DIE_AFTER -n 3 \
   "$peglab" suite mini_suite.toml --out killed "${no_python[@]}"
 kept=$(sqlite3 killed/results.sqlite "SELECT count(*) FROM runs")
-{ [ "$kept" -ge 2 ] && [ "$kept" -lt 32 ]; } || fail "after a worker died, $kept runs were kept (expected some, not all)"
+{ [ "$kept" -ge 2 ] && [ "$kept" -lt 40 ]; } || fail "after a worker died, $kept runs were kept (expected some, not all)"
 run 0 resume.log "${launcher[@]}" -n 3 "$peglab" suite mini_suite.toml --out killed --resume "${no_python[@]}"
 grep -q "$kept already finished" resume.log || fail "resume did not keep the $kept finished runs: $(head -1 resume.log)"
 same_csvs whole killed "killed worker, then --resume"

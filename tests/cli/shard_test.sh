@@ -18,7 +18,7 @@ for k in 1 2 3; do
   [ -e "s$k/report.md" ] && fail "a shard wrote a report (only merge does)"
 done
 # the shares are disjoint and cover every independent run
-total=$(sqlite3 whole/results.sqlite "SELECT count(*) FROM runs WHERE kind NOT IN ('transfer', 'filmstrip', 'probe', 'robustness')")
+total=$(sqlite3 whole/results.sqlite "SELECT count(*) FROM runs WHERE kind NOT IN ('transfer', 'filmstrip', 'probe', 'robustness', 'stability')")
 shares=0
 for k in 1 2 3; do shares=$((shares + $(sqlite3 "s$k/results.sqlite" "SELECT count(*) FROM runs"))); done
 [ "$shares" = "$total" ] || fail "the shards hold $shares independent runs, the whole suite $total"

@@ -34,6 +34,13 @@ grep -q "^| box2d | dmp | " "$out/a/report.md" || fail "report has no robustness
 learned=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM learning_runs WHERE grp = 'dmp' AND learned = 1")
 pushed=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM robustness WHERE samples = 3")
 [ "$pushed" = "$((2 * learned))" ] || fail "robustness rows: $pushed, expected 2 per learned run ($learned)"
+# [stability]: the same learned policies under execution noise, in their own table
+noised=$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM stability WHERE samples = 2")
+[ "$noised" = "$((2 * learned))" ] || fail "stability rows: $noised, expected 2 per learned run ($learned)"
+grep -q "## Stability under execution noise (the seed's section 6)" "$out/a/report.md" ||
+  fail "report has no stability part"
+grep -q '"the learned policies are very unstable"\*\* — \(agrees\|does not agree\|inconclusive\)' \
+  "$out/a/report.md" || fail "report has no stability verdict"
 # [sensitivity]: group dmp's runs again from 2 initial thetas (2 learners x 2 seeds); the
 # first theta is the experiment's own, and the streams are the learning run's, so there
 # the sensitivity runs are the learning runs
@@ -47,8 +54,33 @@ grep -q '"the methods are very sensitive to the initial parameters"\*\* — \(ag
   s.point = 0 AND s.theta0 = '0.6;0' AND s.learned = l.learned AND s.iterations = l.iterations AND
   s.final_noise_free_cost = l.final_noise_free_cost")" = 4 ] ||
   fail "from the experiment's own initial theta the sensitivity runs differ from the learning runs"
+# [dimensions]: group dmp's REINFORCE runs with p = 1, 2 bases, learning (y, theta) and
+# (x, y, theta): 2 x 2 cells x its own seeds [2]; the cell (1, y+theta) is the group's own
+# problem with the learning run's streams, so there the run is the learning run
+grep -q "## Higher-dimensional policies (the seed's section 6)" "$out/a/report.md" ||
+  fail "report has no higher-dimension part"
+grep -q '"the methods could not learn higher-dimensional parameters"\*\* — \(agrees\|does not agree\|inconclusive\)' \
+  "$out/a/report.md" || fail "report has no higher-dimension verdict"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM dimensions WHERE seed = 2")" = 4 ] ||
+  fail "dimensions rows: expected 4, all of seed 2 ([dimensions] seeds)"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM dimensions")" = 4 ] || fail "dimensions rows: expected 4"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT group_concat(DISTINCT bases || '/' || dofs || '/' || parameters) FROM
+  (SELECT * FROM dimensions ORDER BY bases, length(dofs))")" = "1/y+theta/2,1/x+y+theta/3,2/y+theta/4,2/x+y+theta/6" ] ||
+  fail "dimensions cells or their parameter counts are not (1, y+theta, 2) (1, x+y+theta, 3) (2, y+theta, 4) (2, x+y+theta, 6)"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(*) FROM dimensions d JOIN learning_runs l ON
+  l.grp = d.grp AND l.backend = d.backend AND l.learner = d.learner AND l.seed = d.seed WHERE
+  d.bases = 1 AND d.dofs = 'y+theta' AND d.learned = l.learned AND d.iterations = l.iterations AND
+  d.final_noise_free_cost = l.final_noise_free_cost")" = 1 ] ||
+  fail "at the group's own bases and DOFs the dimensions runs differ from the learning runs"
+[ "$(sqlite3 "$out/a/results.sqlite" "SELECT COUNT(DISTINCT final_noise_free_cost) FROM dimensions")" -gt 1 ] ||
+  fail "every dimensions cell ended at one cost: the cells do not change the problem"
+# [dimensions] max_iterations = 3 against the group's 4: the plan's bound scales with it
+plan_cost() { "$peglab" suite "$suite" --plan 2>/dev/null | awk -F, -v k="$1" '$1 == k { print $4 }'; }
+[ "$(plan_cost dimensions/dmp/1/y+theta/box2d/reinforce/2)" = \
+  "$(( $(plan_cost learn/dmp/box2d/reinforce/2) * 3 / 4 ))" ] ||
+  fail "the [dimensions] budget (3 of the group's 4 iterations) does not reach its runs"
 for f in learning_iterations learning_runs landscape arrows transfer filmstrip geometry refinement \
-  refinement_pairs probes robustness sensitivity; do
+  refinement_pairs probes robustness stability sensitivity dimensions; do
   [ -s "$out/a/csv/$f.csv" ] || fail "csv/$f.csv missing or empty"
 done
 grep -q "## Learning: dmp_changed" "$out/a/report.md" || fail "report has no table for the second group"

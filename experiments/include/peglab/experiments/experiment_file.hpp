@@ -73,6 +73,10 @@ class ExperimentFile {
                                                             const std::string& key,
                                                             std::size_t width) const;
 
+  /// A non-empty array of non-empty arrays of strings (e.g. DOF sets [["y", "theta"], ...]).
+  std::optional<std::vector<std::vector<std::string>>> string_rows(const std::string& table,
+                                                                   const std::string& key) const;
+
   /// Sets every scalar key of table onto params (numbers and booleans); a key params
   /// does not know, a wrong type or a value out of range is an InputError naming the
   /// file, line and key. Sub-tables, and the keys in `elsewhere` (read by the caller,

@@ -38,6 +38,14 @@ struct ReportRefinement {
   double clearance = 0.0;  ///< the task's, 0 if it declares none
 };
 
+/// A suite's disturbance study: its table name (also of its csv and figure), what the
+/// disturbances are, and whether they are execution noise (the stability claim)
+struct ReportDisturbance {
+  std::string table;
+  std::string text;
+  bool noise = false;
+};
+
 struct ReportInputs {
   std::string suite_path;
   std::string player;  ///< the rollout player of the learned insertions, relative; "" none
@@ -51,12 +59,11 @@ struct ReportInputs {
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::string>> plugins;  ///< (path, sha256) of each loaded
   ReportRefinement refinement;
-  bool sensitivity = false;       ///< the suite has [sensitivity] (learning from each initial θ)
-  bool robustness = false;        ///< the suite has [robustness]
-  std::string robustness_text;    ///< what pushes, for the report
-  bool robustness_noise = false;  ///< the pushes are execution noise (stability claim)
-  std::string figures_note;       ///< empty when the figures were made
-  std::string figures_dir;        ///< where the PNGs are, to link those that exist
+  bool sensitivity = false;  ///< the suite has [sensitivity] (learning from each initial θ)
+  bool dimensions = false;   ///< the suite has [dimensions] (bases and learned DOFs)
+  std::vector<ReportDisturbance> disturbances;  ///< [robustness] and [stability], in that order
+  std::string figures_note;                     ///< empty when the figures were made
+  std::string figures_dir;                      ///< where the PNGs are, to link those that exist
   double wall_seconds = 0.0;
   std::string parallelism = "1 thread(s)";  ///< what ran the units: "2 thread(s)", MPI workers
 };

@@ -31,9 +31,10 @@ struct RobustnessArgs {
 /// The [disturbance] table of an experiment file (or another table with the same keys,
 /// e.g. a suite's [robustness], which also allows other_keys); InputError (file, line,
 /// key) on a bad value; nullopt when the file has none.
+/// `default_kind` is the kind when the table has no `kind` key.
 std::optional<DisturbanceSpec> load_disturbance_spec(
     const ExperimentFile& file, const std::string& table = "disturbance",
-    const std::vector<std::string>& other_keys = {});
+    const std::vector<std::string>& other_keys = {}, const std::string& default_kind = "impulse");
 
 /// Magnitude at which the success rate first falls to 0.5, linear between grid points;
 /// NaN if it never does within the grid, 0 if it is below 0.5 at the first magnitude.
