@@ -894,6 +894,16 @@ def fig_robustness(csv_dir, figures_dir, study="robustness"):
     return save(fig, figures_dir, f"{study}.png")
 
 
+def append_learned_fraction(runs, rate, lo, hi):
+    """Appends the fraction of runs that learned, and its distances to the Wilson 95%
+    bounds below and above (errorbar's yerr), to the three lists."""
+    k, n = sum(r["learned"] for r in runs), len(runs)
+    low, high = wilson(k, n)
+    rate.append(k / n)
+    lo.append(k / n - low)
+    hi.append(high - k / n)
+
+
 def fig_sensitivity(csv_dir, figures_dir):
     """Learned fraction per initial theta (seed section 6), one panel per engine, one line
     per group and learner, with Wilson 95% intervals."""
@@ -917,12 +927,8 @@ def fig_sensitivity(csv_dir, figures_dir):
                         and r["learner"] == learner and r["point"] == p]
                 if not runs:
                     continue
-                k, n = sum(r["learned"] for r in runs), len(runs)
                 xs.append(p + (c - (len(cases) - 1) / 2) * width)
-                rate.append(k / n)
-                low, high = wilson(k, n)
-                lo.append(k / n - low)
-                hi.append(high - k / n)
+                append_learned_fraction(runs, rate, lo, hi)
             ax.errorbar(xs, rate, yerr=[lo, hi], fmt="o", capsize=3,
                         label=f"{learner}" if len({g for g, _ in cases}) == 1 else f"{group}, {learner}")
         ax.set_title(engine)
@@ -942,7 +948,8 @@ def fig_dimensions(csv_dir, figures_dir):
     per engine, one colour per learner, one line style per set of learned DOFs, with Wilson
     95% intervals."""
     rows = read_csv(os.path.join(csv_dir, "dimensions.csv"),
-                    numeric=("bases", "parameters", "learned"),
+                    numeric=("bases", "parameters", "learned", "rollouts_to_success",
+                             "iterations", "final_noise_free_cost"),
                     text=("group", "backend", "learner", "dofs"))
     if rows is None:
         raise Skip("no csv/dimensions.csv (the suite has no [dimensions])")
@@ -965,12 +972,12 @@ def fig_dimensions(csv_dir, figures_dir):
                         and r["dofs"] == dofs and r["bases"] == p]
                 if not runs:
                     continue
-                k, n = sum(r["learned"] for r in runs), len(runs)
+                # runs with identical results count once, as in the report (FD's seeds
+                # repeat one noise-free run)
+                runs = list({(r["learned"], r["rollouts_to_success"], r["iterations"],
+                              r["final_noise_free_cost"]): r for r in runs}.values())
                 xs.append(p * 10 ** ((c - (len(cases) - 1) / 2) * shift / max(1, len(cases) - 1)))
-                rate.append(k / n)
-                low, high = wilson(k, n)
-                lo.append(k / n - low)
-                hi.append(high - k / n)
+                append_learned_fraction(runs, rate, lo, hi)
             if xs:
                 ax.errorbar(xs, rate, yerr=[lo, hi], fmt="o", capsize=3,
                             linestyle=styles[dof_sets.index(dofs) % len(styles)],
