@@ -1256,6 +1256,13 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     }
   }
   for (const std::string& c : robustness_claims) line(c);
+  if (claims.empty() && robustness_claims.empty() && !in.landscape) {
+    // e.g. only learners beyond the seed: its claims compare FD, REINFORCE and PI²
+    line(
+        "No claim of the seed's applies: they compare FD, REINFORCE and PI² on its task, over "
+        "its value landscape, and under its section-6 studies, and this suite has none of "
+        "these.");
+  }
   line();
   r += claims_across_steps(in, claims);
 
