@@ -106,8 +106,8 @@ RerunSettings load_rerun_settings(const Catalog& catalog, const ExperimentFile& 
 // [dimensions] (seed section 6, "could not learn higher-dimensional parameters"): one
 // DMP group's learning runs again with `bases` basis functions per learned DOF and with
 // each set of learned DOFs in `dofs`. Each cell reloads the group's experiment file and
-// applies the group's sets, then policy.basis_count and experiment.learned_dofs, so an
-// error in a cell names the [dimensions] key that made it.
+// applies the group's sets, the section's sets, then policy.basis_count and
+// experiment.learned_dofs, so an error in a cell names the assignment that made it.
 void load_dimensions(const Catalog& catalog, const ExperimentFile& file, SuiteSpec& spec) {
   const auto name = file.string("dimensions", "group");
   if (!name) {
