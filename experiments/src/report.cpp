@@ -1048,8 +1048,9 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     line(
         "The learning runs of the [dimensions] group again with p basis functions per learned "
         "DOF (spread evenly in time, every weight starting at the group's θ₀ value) and with "
-        "each set of learned DOFs, on every engine, learner and seed, within the group's "
-        "budget of iterations. Per cell: runs that learned / runs, and the median rollouts to "
+        "each set of learned DOFs, on every engine with the section's learners and seeds "
+        "(default: the group's learners, the suite's seeds), within its max_iterations (default: "
+        "the group's budget). Per cell: runs that learned / runs, and the median rollouts to "
         "the first success among them. Runs of one cell with identical results (learned, "
         "iterations, final cost) count once: a learner whose rollouts are noise-free (FD) "
         "repeats one run for every seed, and repeats are not independent trials (\"×k\" "
