@@ -6,9 +6,9 @@
 // Protocol (tags below): each worker sends HELLO (its suite digest, slots, host); the
 // coordinator refuses a worker whose digest differs from its own. Then WORK(key) →
 // RESULT(key, id, seconds, rows) until the phase is done. Phase 2 (transfer, filmstrip,
-// robustness, probes) is built from phase 1's results: the coordinator sends PHASE with a
-// snapshot of its store, from which each worker plans phase 2 exactly as the coordinator
-// did. STOP ends a worker; INTERRUPT makes its running units return early (Ctrl-C).
+// robustness, stability, probes) is built from phase 1's results: the coordinator sends PHASE with
+// a snapshot of its store, from which each worker plans phase 2 exactly as the coordinator did.
+// STOP ends a worker; INTERRUPT makes its running units return early (Ctrl-C).
 //
 // Deadlock freedom with blocking sends: a worker's main thread only sends RESULT, HELLO
 // or FAILED, and the coordinator polls between its own sends; the coordinator sends a

@@ -182,7 +182,6 @@ void load_dimensions(const Catalog& catalog, const ExperimentFile& file, SuiteSp
       spec.dimension_cells.push_back(std::move(cell));
     }
   }
-  spec.dimensions = true;
 }
 
 SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
@@ -1234,7 +1233,7 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
         "backend, learner, point, seed",
         (csv / "sensitivity.csv").string());
   }
-  if (spec.dimensions) {
+  if (!spec.dimension_cells.empty()) {
     store.export_csv(
         "SELECT grp AS \"group\", backend, learner, bases, dofs, parameters, seed, learned, "
         "rollouts_to_success, iterations, final_noise_free_cost FROM dimensions ORDER BY grp, "
@@ -1814,7 +1813,7 @@ int run_suite(const Catalog& catalog, const SuiteArgs& args) {
   }
   inputs.seeds = spec.seeds;
   inputs.sensitivity = spec.sensitivity;
-  inputs.dimensions = spec.dimensions;
+  inputs.dimensions = !spec.dimension_cells.empty();
   for (const DisturbanceStudy& study : spec.disturbance_studies) {
     const DisturbanceSpec& d = study.pushes;
     ReportDisturbance& r = inputs.disturbances.emplace_back();

@@ -113,8 +113,8 @@ struct SuiteSpec {
   std::vector<std::string> sensitivity_groups;
   std::vector<Eigen::VectorXd> initial_points;
   RerunSettings sensitivity_runs;
-  /// [dimensions]: a DMP group's learning runs again per (bases, learned DOFs) cell
-  bool dimensions = false;
+  /// [dimensions]: a DMP group's learning runs again per (bases, learned DOFs) cell (none
+  /// without the table: it always has at least one)
   std::vector<DimensionCell> dimension_cells;
   RerunSettings dimension_runs;  ///< seeds and budget (the cells hold the learners)
 };
