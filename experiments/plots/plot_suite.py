@@ -860,15 +860,18 @@ def fig_robustness(csv_dir, figures_dir, study="robustness"):
     """Success against disturbance magnitude of the learned DMP and linear policies: the
     study [robustness] (pushes) or [stability] (execution noise)."""
     rows = read_csv(os.path.join(csv_dir, f"{study}.csv"),
-                    numeric=("magnitude", "samples", "successes"), text=("backend", "policy"))
+                    numeric=("magnitude", "samples", "successes"), text=("backend", "policy"),
+                    optional=("seed", "same_policy_as"))
     if rows is None:
         raise Skip(f"no csv/{study}.csv (the suite has no [{study}], or nothing learned)")
+    # a repeat of a bit-identical learned policy (FD's seeds) counts once, as in the report
+    rows = [r for r in rows if r.get("same_policy_as", r.get("seed")) == r.get("seed")]
     engines = engines_of(rows)
     fig, axes = plt.subplots(1, len(engines), figsize=(4.2 * len(engines), 3.6), sharey=True,
                              squeeze=False, constrained_layout=True)
     fig.suptitle(("Success under execution noise" if study == "stability" else
                   "Success under outside forces") +
-                 ", pooled over learned policies (Wilson 95% intervals)")
+                 ", pooled over distinct learned policies (Wilson 95% intervals)")
     for ax, engine in zip(axes[0], engines):
         for policy, style in (("dmp", "o-"), ("linear_gaussian", "s--")):
             sums = {}

@@ -696,6 +696,15 @@ std::string discretisation_section(const ResultStore& store, const ReportInputs&
 
 }  // namespace
 
+std::string disturbance_rows_query(const std::string& table) {
+  return fmt::format(
+      "SELECT d.*, (SELECT min(o.seed) FROM learning_runs s JOIN learning_runs o ON o.grp = "
+      "s.grp AND o.backend = s.backend AND o.learner = s.learner AND o.theta = s.theta WHERE "
+      "s.grp = d.grp AND s.backend = d.backend AND s.learner = d.learner AND s.seed = d.seed) "
+      "AS same_policy_as FROM {} d",
+      table);
+}
+
 void write_report(const ResultStore& store, const ReportInputs& in, const std::string& path) {
   std::string r;
   auto line = [&](const std::string& text = "") { r += text + "\n"; };
@@ -887,28 +896,37 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
     line();
     line(fmt::format(
         "Learned policies (every learned run of the groups in [{}]) rerun on their own "
-        "engine, noise-free, under {}. Success per magnitude pooled over the learned runs of "
-        "one policy kind, with its Wilson 95% interval; the 50% magnitude is where the pooled "
-        "rate falls to one half (linear between magnitudes). Data: `csv/{}.csv`; figure: "
-        "`figures/{}.png`.",
+        "engine, noise-free, under {}. Success per magnitude pooled over the distinct learned "
+        "policies of one policy kind, with its Wilson 95% interval: runs of one group, engine "
+        "and learner with a bit-identical learned θ count once (a noise-free learner, FD, "
+        "learns one policy for every seed, and every episode's draws are common to all "
+        "policies, so its repeats are not new trials; \"policies\" says how many distinct, of "
+        "how many learned runs). The 50% magnitude is where the pooled rate falls to one half "
+        "(linear between magnitudes). Data: `csv/{}.csv` (every run, `same_policy_as` the "
+        "seed a repeat repeats); figure: `figures/{}.png`.",
         study.table, study.text, study.table, study.table));
     line();
-    line("| engine | policy | runs | magnitude: successes / episodes [Wilson 95%] | 50% at |");
+    line(
+        "| engine | policy | policies (learned runs) | magnitude: successes / episodes [Wilson "
+        "95%] | 50% at |");
     line("|---|---|---|---|---|");
     for (const std::string& b : in.backends) {
-      std::map<std::string, std::vector<std::array<double, 4>>> curves;  // m, k, n, runs
+      // m, k, n, distinct policies, learned runs
+      std::map<std::string, std::vector<std::array<double, 5>>> curves;
       for (const auto& row : store.query(fmt::format(
-               "SELECT policy, magnitude, sum(successes), sum(samples), count(*) FROM {} WHERE "
-               "backend = '{}' GROUP BY policy, magnitude ORDER BY policy, magnitude",
-               study.table, b))) {
-        curves[row[0]].push_back(
-            {std::stod(row[1]), std::stod(row[2]), std::stod(row[3]), std::stod(row[4])});
+               "SELECT policy, magnitude, sum(CASE WHEN seed = same_policy_as THEN successes "
+               "ELSE 0 END), sum(CASE WHEN seed = same_policy_as THEN samples ELSE 0 END), "
+               "sum(seed = same_policy_as), count(*) FROM ({}) WHERE backend = '{}' GROUP BY "
+               "policy, magnitude ORDER BY policy, magnitude",
+               disturbance_rows_query(study.table), b))) {
+        curves[row[0]].push_back({std::stod(row[1]), std::stod(row[2]), std::stod(row[3]),
+                                  std::stod(row[4]), std::stod(row[5])});
       }
       std::map<std::string, double> half;
       for (const auto& [policy, points] : curves) {
         std::string cells;
         std::vector<double> ms, rates;
-        for (const auto& [m, k, n, runs] : points) {
+        for (const auto& [m, k, n, policies, runs] : points) {
           const auto [lo, hi] = wilson_interval(static_cast<int>(k), static_cast<int>(n));
           cells += fmt::format("{}{:g}: {:.0f}/{:.0f} [{:.2f}, {:.2f}]", cells.empty() ? "" : "; ",
                                m, k, n, lo, hi);
@@ -916,8 +934,8 @@ void write_report(const ResultStore& store, const ReportInputs& in, const std::s
           rates.push_back(k / n);
         }
         half[policy] = half_success_magnitude(ms, rates);
-        line(fmt::format("| {} | {} | {:.0f} | {} | {} |", b, policy, points.front()[3], cells,
-                         half_text(half[policy])));
+        line(fmt::format("| {} | {} | {:.0f} ({:.0f}) | {} | {} |", b, policy, points.front()[3],
+                         points.front()[4], cells, half_text(half[policy])));
         if (study.noise) {
           // "very unstable": already the grid's smallest noise above zero halves success
           const auto small =

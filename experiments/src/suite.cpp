@@ -1243,8 +1243,9 @@ void export_csvs(const ResultStore& store, const SuiteSpec& spec, const fs::path
   for (const DisturbanceStudy& study : spec.disturbance_studies) {
     store.export_csv(
         "SELECT grp AS \"group\", policy, backend, learner, seed, magnitude, samples, "
-        "successes, diverged FROM " +
-            study.table + " ORDER BY grp, backend, learner, seed, magnitude",
+        "successes, diverged, same_policy_as FROM (" +
+            disturbance_rows_query(study.table) +
+            ") ORDER BY grp, backend, learner, seed, magnitude",
         (csv / (study.table + ".csv")).string());
   }
   store.export_csv(

@@ -70,4 +70,12 @@ struct ReportInputs {
 
 void write_report(const ResultStore& store, const ReportInputs& inputs, const std::string& path);
 
+/// The rows of a disturbance table ([robustness], [stability]) with one more column,
+/// `same_policy_as`: the smallest seed of the same group, engine and learner whose learned
+/// θ is bit-identical (the row's own seed when no smaller one is). A noise-free learner
+/// (FD) learns one policy for every seed, and under common random numbers its repeats
+/// give the same rows: the report and the figure count a policy once (`seed =
+/// same_policy_as`), since repeats are not independent trials.
+std::string disturbance_rows_query(const std::string& table);
+
 }  // namespace peglab
