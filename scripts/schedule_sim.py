@@ -6,7 +6,7 @@
 MEASURED is a store written by peglab >= 0.4 (runs.seconds: each unit's wall time where
 it ran; runs.expected_cost: the physics steps the coordinator ordered it by). Three ways
 to run the suite are simulated, each in two phases with a barrier between them (phase 2,
-transfer/filmstrip/robustness/probes, is built from phase 1's results):
+transfer/filmstrip/robustness/stability/probes, is built from phase 1's results):
 
   queue, largest first  peglab under MPI: one coordinator hands the next unit to the first
                         free worker, largest expected_cost first; every result costs the
@@ -37,7 +37,7 @@ import sys
 import tomllib
 from collections import defaultdict
 
-PHASE2 = {"transfer", "filmstrip", "robustness", "probe"}
+PHASE2 = {"transfer", "filmstrip", "robustness", "stability", "probe"}
 
 
 def load(path):

@@ -53,6 +53,14 @@ class Schedules(unittest.TestCase):
         self.assertAlmostEqual(r["queue, largest first"], 5.0)
         self.assertAlmostEqual(r["lower bound"], 4.0 + 1.0)
 
+    def test_noise_runs_wait_for_the_learned_policies(self):
+        # [stability] reruns learned policies under execution noise: phase 2, like pushes
+        units = [unit("learn/a", "learning", 4, 4), unit("learn/b", "learning", 1, 1),
+                 unit("stability/a", "stability", 1, 1)]
+        r = sim.simulate(units, 2, 0.0, 8)
+        # after the barrier at 4 -> 5; in phase 1 it would fit beside the 4 and end at 4
+        self.assertAlmostEqual(r["queue, largest first"], 5.0)
+
     def test_largest_first_uses_the_expected_cost_not_the_duration(self):
         # the estimate puts the short unit first: its order, not the true durations
         units = [unit("learn/a", "learning", 1, 10), unit("learn/b", "learning", 1, 10),
