@@ -17,11 +17,12 @@ under disturbances survives refining dt (README "Disturbances").
 """
 
 import argparse
+import csv
 import json
 import os
-import re
 import sqlite3
 import subprocess
+import tempfile
 import tomllib
 
 
@@ -59,16 +60,19 @@ def main():
     totals = {}
     for _, theta in policies:
         for substeps in args.substeps:
-            argv = [args.peglab, "robustness", experiment, "--backends", args.backend,
-                    "--theta", theta.replace(";", ",")]
-            for s in sets + [f"task.substeps={substeps}"]:
-                argv += ["--set", s]
-            out = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
-            for m, k, n, d in re.findall(r"^\s+([\d.]+)\s+(\d+)/(\d+)\s+\[[^\]]+\]\s+(\d+)", out, re.M):
-                t = totals.setdefault((substeps, float(m)), [0, 0, 0])
-                t[0] += int(k)
-                t[1] += int(n)
-                t[2] += int(d)
+            with tempfile.TemporaryDirectory() as tmp:
+                table = os.path.join(tmp, "robustness.csv")
+                argv = [args.peglab, "robustness", experiment, "--backends", args.backend,
+                        "--theta", theta.replace(";", ","), "--out", table]
+                for s in sets + [f"task.substeps={substeps}"]:
+                    argv += ["--set", s]
+                subprocess.run(argv, stdout=subprocess.DEVNULL, check=True)  # its errors reach stderr
+                with open(table, newline="") as f:
+                    for row in csv.DictReader(f):  # the command's own CSV, one row per magnitude
+                        t = totals.setdefault((substeps, float(row["magnitude"])), [0, 0, 0])
+                        t[0] += int(row["successes"])
+                        t[1] += int(row["samples"])
+                        t[2] += int(row["diverged"])
     print(f"{args.backend} {args.group} [{args.table}]: {len(policies)} distinct learned policies")
     for (substeps, m), (k, n, d) in sorted(totals.items()):
         print(f"substeps {substeps:4d} magnitude {m:5}: {k}/{n} succeed, {d} diverged")
