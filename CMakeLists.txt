@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(peglab VERSION 0.4.0 LANGUAGES CXX)
+project(peglab VERSION 0.5.0 LANGUAGES CXX)
 
 # Each engine is optional; asking for one that is not installed is a configure
 # error that names the Debian package (see cmake/PeglabEngines.cmake).

@@ -6,6 +6,7 @@ add_library(peglab_core SHARED
   src/params.cpp
   src/random.cpp
   src/rollout.cpp
+  src/sample.cpp
   src/task.cpp
   src/world.cpp)
 add_library(peglab::core ALIAS peglab_core)

@@ -1,6 +1,6 @@
 # peglab::learners - policy-search learners behind one ask/tell interface (FD, REINFORCE,
-# PI^2, PI^BB and CEM as one Gaussian search, CMA-ES), which see only numbers (RolloutSample), and the adapters (samples, costs) that
-# turn a policy's trajectory into those numbers.
+# PI^2, PI^BB and CEM as one Gaussian search, CMA-ES), which see only numbers
+# (RolloutSample, peglab/core/sample.hpp): no policy, task or engine.
 add_library(peglab_learners SHARED
   src/common.cpp
   src/finite_differences.cpp
@@ -8,10 +8,8 @@ add_library(peglab_learners SHARED
   src/pi2.cpp
   src/gaussian_search.cpp
   src/cmaes.cpp
-  src/costs.cpp
-  src/samples.cpp
   src/builtin.cpp)
 add_library(peglab::learners ALIAS peglab_learners)
-target_link_libraries(peglab_learners PUBLIC peglab::core peglab::policies Eigen3::Eigen
+target_link_libraries(peglab_learners PUBLIC peglab::core Eigen3::Eigen
                                       PRIVATE fmt::fmt)
 peglab_library(peglab_learners learners)

@@ -4,7 +4,7 @@
 #   cmake --build build-cli && build-cli/my_peglab rollout --task slide --policy pd
 cmake_minimum_required(VERSION 3.22)
 project(peglab_custom_cli LANGUAGES CXX)
-find_package(peglab 0.4 CONFIG REQUIRED)
+find_package(peglab 0.5 CONFIG REQUIRED)
 
 add_executable(my_peglab main.cpp)
 target_link_libraries(my_peglab PRIVATE peglab::experiments)

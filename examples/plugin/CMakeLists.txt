@@ -6,7 +6,7 @@
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
   project(peglab_example_plugin LANGUAGES CXX)
-  find_package(peglab 0.4 CONFIG REQUIRED)
+  find_package(peglab 0.5 CONFIG REQUIRED)
 endif()
 
 peglab_add_plugin(peglab_example_plugin src/example_plugin.cpp src/pusher_box.cpp)

@@ -357,6 +357,53 @@ std::optional<std::vector<double>> ExperimentFile::reals(const std::string& tabl
                   where(table, key), qualified(table, key)));
 }
 
+namespace {
+
+// One value onto its parameter, read as the parameter's kind; errors name the file's line
+// (the readers name it themselves; ParamSet's checks are prefixed here)
+void apply_value(const ExperimentFile& file, const std::string& table, const std::string& name,
+                 const toml::node& node, ParamSet& params) {
+  const std::string at = file.where(table, name);
+  const auto checked = [&](auto&& set) {
+    try {
+      set();
+    } catch (const InputError& e) {
+      throw InputError(at + e.what());
+    }
+  };
+  switch (params.spec(name).kind) {
+    case ParamKind::text: {
+      std::string word = *file.string(table, name);
+      return checked([&] { params.set_text(name, std::move(word)); });
+    }
+    case ParamKind::reals: {
+      const toml::array* list = node.as_array();
+      std::vector<double> values =
+          list != nullptr && list->empty() ? std::vector<double>{} : *file.reals(table, name);
+      return checked([&] { params.set_reals(name, std::move(values)); });
+    }
+    case ParamKind::texts: {
+      std::vector<std::string> words = *file.strings(table, name, /*allow_empty=*/true);
+      return checked([&] { params.set_texts(name, std::move(words)); });
+    }
+    default:
+      break;
+  }
+  double value = 0.0;
+  if (auto b = node.as_boolean()) {
+    value = b->get() ? 1.0 : 0.0;
+  } else if (auto i = node.as_integer()) {
+    value = static_cast<double>(i->get());
+  } else if (auto f = node.as_floating_point()) {
+    value = f->get();
+  } else {
+    throw InputError(fmt::format("{}'{}' must be a number or a boolean", at, name));
+  }
+  checked([&] { params.set(name, value); });
+}
+
+}  // namespace
+
 void ExperimentFile::apply(const std::string& table, ParamSet& params,
                            const std::vector<std::string>& elsewhere) const {
   const toml::table* t = find_table(impl_->root, table);
@@ -364,37 +411,22 @@ void ExperimentFile::apply(const std::string& table, ParamSet& params,
   for (const auto& [key, node] : *t) {
     const std::string name(key.str());
     // sub-tables are the caller's to check (require_leaf / require_subtables_in); an
-    // inline table where a number belongs is refused here
+    // inline table where a value belongs is refused here
     if (const toml::table* sub = node.as_table()) {
       if (sub->is_inline()) {
-        throw InputError(fmt::format("{}'{}' must be a number or a boolean, not an inline table",
+        throw InputError(fmt::format("{}'{}' must be a value, not an inline table",
                                      where(table, name), name));
       }
       continue;
     }
     if (std::find(elsewhere.begin(), elsewhere.end(), name) != elsewhere.end()) continue;
-    const std::string at = where(table, name);
     if (!params.has(name)) {
       std::string known;
       for (const ParamSpec& s : params.specs()) known += (known.empty() ? "" : ", ") + s.name;
-      throw InputError(fmt::format("{}unknown key '{}' in [{}] for {}; known keys: {}", at, name,
-                                   table, params.owner(), known));
+      throw InputError(fmt::format("{}unknown key '{}' in [{}] for {}; known keys: {}",
+                                   where(table, name), name, table, params.owner(), known));
     }
-    double value = 0.0;
-    if (auto b = node.as_boolean()) {
-      value = b->get() ? 1.0 : 0.0;
-    } else if (auto i = node.as_integer()) {
-      value = static_cast<double>(i->get());
-    } else if (auto f = node.as_floating_point()) {
-      value = f->get();
-    } else {
-      throw InputError(fmt::format("{}'{}' must be a number or a boolean", at, name));
-    }
-    try {
-      params.set(name, value);
-    } catch (const InputError& e) {
-      throw InputError(at + e.what());
-    }
+    apply_value(*this, table, name, node, params);
   }
 }
 

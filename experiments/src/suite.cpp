@@ -141,8 +141,7 @@ void load_dimensions(const Catalog& catalog, const ExperimentFile& file, SuiteSp
   const std::vector<std::vector<std::string>> dof_sets =
       file.string_rows("dimensions", "dofs")
           .value_or(std::vector<std::vector<std::string>>{
-              g->experiment->strings("experiment", "learned_dofs")
-                  .value_or(std::vector<std::string>{"y", "theta"})});
+              g->base.policy_params.texts("learned_dofs")});
   for (std::size_t i = 0; i < dof_sets.size(); ++i) {
     if (std::find(dof_sets.begin(), dof_sets.begin() + static_cast<std::ptrdiff_t>(i),
                   dof_sets[i]) != dof_sets.begin() + static_cast<std::ptrdiff_t>(i)) {
@@ -169,7 +168,7 @@ void load_dimensions(const Catalog& catalog, const ExperimentFile& file, SuiteSp
       std::string list;
       for (const std::string& d : dofs) list += (list.empty() ? "\"" : ", \"") + d + "\"";
       cell.group.sets.push_back(fmt::format("policy.basis_count={}", p));
-      cell.group.sets.push_back("experiment.learned_dofs=[" + list + "]");
+      cell.group.sets.push_back("policy.learned_dofs=[" + list + "]");
       cell.group.experiment =
           std::make_shared<ExperimentFile>(ExperimentFile::load(g->experiment_path));
       for (const std::string& assignment : cell.group.sets) {
@@ -362,12 +361,8 @@ SuiteSpec load_suite(const Catalog& catalog, const std::string& path) {
     for (const std::string& name : l.arrow_learners) {
       try {
         const LearningProblem problem = arrow_problem(l, name);
-        LearnerSetup setup;
-        setup.initial = problem.initial;
-        setup.groups = problem.groups;
-        setup.control_cost = problem.cost.control_cost;
-        setup.key = StreamKey{0, 0, 0, 0};
-        (void)problem.learner.make(problem.learner_params, setup);
+        (void)problem.learner.make(problem.learner_params,
+                                   learner_setup(problem, StreamKey{0, 0, 0, 0}));
       } catch (const InputError& e) {
         throw InputError(file.where("landscape", "arrow_rollouts") +
                          fmt::format("arrow_rollouts = {} for arrow learner '{}': {}",
@@ -772,15 +767,12 @@ Unit landscape_unit(const Catalog& catalog, const LandscapeSpec& l, const std::s
 // The learner that estimates one arrow: one batch of arrow_rollouts (FD spreads them
 // over random directions)
 LearningProblem arrow_problem(const LandscapeSpec& l, const std::string& learner) {
-  LearningProblem problem = with_learner(l.base, *l.experiment, learner);
-  problem.dmp.variance = l.arrow_variance;
-  if (learner == "fd") {
-    problem.learner_params.set("perturbation", 1);
-    problem.learner_params.set("perturbation_count", l.arrow_rollouts / 2);
-    problem.learner_params.set("rollouts_per_estimate", 1);
-  } else {
-    problem.learner_params.set("batch_size", l.arrow_rollouts);
+  LearningProblem problem =
+      with_policy_param(with_learner(l.base, *l.experiment, learner), "variance", l.arrow_variance);
+  if (!problem.learner.one_batch) {
+    throw InputError("learner '" + learner + "' cannot estimate an update from one batch");
   }
+  problem.learner.one_batch(problem.learner_params, l.arrow_rollouts);
   return problem;
 }
 
@@ -798,11 +790,9 @@ Unit arrow_unit(const Catalog& catalog, const LandscapeSpec& l, const std::strin
     for (double ty : grid(l.y_min, l.y_max, l.arrow_granularity)) {
       if (g_stop.load()) return {};
       for (double tt : grid(l.theta_min, l.theta_max, l.arrow_granularity)) {
-        LearnerSetup setup;
+        LearnerSetup setup =
+            learner_setup(problem, StreamKey{seed, name_index(learner), index, ~std::uint64_t{0}});
         setup.initial = Eigen::Vector2d(ty, tt);
-        setup.groups = problem.groups;
-        setup.control_cost = problem.cost.control_cost;
-        setup.key = StreamKey{seed, name_index(learner), index, ~std::uint64_t{0}};
         const std::unique_ptr<Learner> estimator =
             problem.learner.make(problem.learner_params, setup);
         const std::vector<Eigen::VectorXd> thetas = estimator->ask();

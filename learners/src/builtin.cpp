@@ -13,6 +13,9 @@ namespace {
 // experiment files use (5-60), low enough that a typo cannot queue days of rollouts.
 constexpr int kMaxBatch = 10000;
 constexpr int kMaxRepeats = 1000;  // FD's rollouts per estimate
+
+// one estimate from n rollouts: a batch of n
+void batch_of_size(ParamSet& p, int rollouts) { p.set("batch_size", rollouts); }
 }  // namespace
 
 void register_builtin_learners(Registry<LearnerEntry>& registry) {
@@ -46,6 +49,12 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     c.max_step = p.real("max_step");
     return std::make_unique<FiniteDifferences>(setup.initial, c, setup.key);
   };
+  // one estimate from n rollouts: n / 2 random directions, each +-delta once
+  fd.one_batch = [](ParamSet& p, int rollouts) {
+    p.set("perturbation", 1);
+    p.set("perturbation_count", rollouts / 2);
+    p.set("rollouts_per_estimate", 1);
+  };
   registry.add(std::move(fd));
 
   LearnerEntry reinforce;
@@ -69,6 +78,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     c.max_step = p.real("max_step");
     return std::make_unique<Reinforce>(setup.initial, c);
   };
+  reinforce.one_batch = batch_of_size;
   registry.add(std::move(reinforce));
 
   LearnerEntry pi2;
@@ -88,6 +98,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     c.groups = setup.groups;
     return std::make_unique<Pi2>(setup.initial, c);
   };
+  pi2.one_batch = batch_of_size;
   registry.add(std::move(pi2));
 
   // PI^BB and CEM: one Gaussian search, two weightings (gaussian_search.hpp)
@@ -128,6 +139,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
       c.min_variance = p.real("min_variance");
       return std::make_unique<GaussianSearch>(setup.initial, c, setup.key);
     };
+    e.one_batch = batch_of_size;
     registry.add(std::move(e));
   }
 
@@ -149,6 +161,7 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     c.sigma = p.real("sigma");
     return std::make_unique<Cmaes>(setup.initial, c, setup.key);
   };
+  cmaes.one_batch = [](ParamSet& p, int rollouts) { p.set("population", rollouts); };
   registry.add(std::move(cmaes));
 }
 

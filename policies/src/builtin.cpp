@@ -1,6 +1,10 @@
 #include "peglab/policies/builtin.hpp"
 
+#include <fmt/format.h>
+
+#include "peglab/core/errors.hpp"
 #include "peglab/policies/dmp.hpp"
+#include "peglab/policies/learnable.hpp"
 #include "peglab/policies/linear_gaussian.hpp"
 
 namespace peglab {
@@ -17,6 +21,26 @@ DmpConfig dmp_config_from(const ParamSet& p) {
   // p > 1: spread in time; every basis starts at theta_d, so (the normalised activations
   // summing to 1) the initial forcing is the one-basis forcing of weight theta_d
   if (p.integer("basis_count") > 1) spread_bases(c, static_cast<int>(p.integer("basis_count")));
+  // bases given as lists replace both
+  const std::vector<double>& centres = p.reals("centres");
+  const std::vector<double>& widths = p.reals("widths");
+  if (!centres.empty() || !widths.empty()) {
+    if (centres.empty() || widths.empty()) {
+      throw ParamError(centres.empty() ? "widths" : "centres",
+                       "'centres' and 'widths' go together: give both, one number per basis");
+    }
+    if (widths.size() != centres.size()) {
+      throw ParamError("widths", fmt::format("'widths' has {} numbers and 'centres' {}; one of "
+                                             "each per basis",
+                                             widths.size(), centres.size()));
+    }
+    if (p.is_set("basis_count") &&
+        static_cast<std::size_t>(p.integer("basis_count")) != centres.size()) {
+      throw ParamError("basis_count", fmt::format("'basis_count' = {} but 'centres' has {} numbers",
+                                                  p.integer("basis_count"), centres.size()));
+    }
+    set_bases(c, centres, widths);
+  }
   c.exploration = static_cast<Exploration>(p.integer("exploration"));
   c.variance = p.real("variance");
   return c;
@@ -53,14 +77,24 @@ void register_builtin_policies(Registry<PolicyEntry>& registry) {
       real_param("theta_y", 0.0, -1e6, 1e6, "forcing weight on y [N/m]"),
       real_param("theta_theta", 0.0, -1e6, 1e6, "forcing weight on theta [N m/rad]"),
       integer_param("exploration", 0, 0, 2,
-                    "0 none, 1 parameter space (eq. 8), 2 action space (eq. 13)"),
+                    "0 none, 1 parameter space (eq. 8), 2 action space (eq. 13); chosen by the "
+                    "learner when learning"),
       real_param("variance", 0.001, 0.0, 1e6, "exploration noise variance Sigma (per DOF)"),
+      reals_param("centres", {}, 0.0, 1.0, 0, 100,
+                  "c_j, one phase per basis function (with widths; replaces centre, width and "
+                  "basis_count's spread)"),
+      reals_param("widths", {}, 1e-6, 1e6, 0, 100, "h_j, one width per basis function"),
+      texts_param("learned_dofs", {"y", "theta"}, {"x", "y", "theta"}, 1, 3,
+                  "the DOFs whose forcing weights a learning run learns (theta), in this order"),
   };
   dmp.make = [](const ParamSet& p) -> std::unique_ptr<Policy> {
     return std::make_unique<DmpPolicy>(dmp_config_from(p));
   };
+  dmp.learnable = dmp_learnable();
   registry.add(std::move(dmp));
-  registry.add(linear_gaussian_policy_entry());
+  PolicyEntry linear = linear_gaussian_policy_entry();
+  linear.learnable = linear_gaussian_learnable();
+  registry.add(std::move(linear));
 }
 
 }  // namespace peglab

@@ -303,12 +303,7 @@ class PyLearner {
     const LearningProblem& p = problem.problem();
     const LearnerEntry& entry = name ? catalog().learners.at(*name) : p.learner;
     ParamSet params = name && *name != p.learner_name ? entry.default_params() : p.learner_params;
-    LearnerSetup setup;
-    setup.initial = p.initial;
-    setup.groups = p.groups;
-    setup.control_cost = p.cost.control_cost;
-    setup.key = learner_stream_key(p.seed, p.run);
-    learner_ = entry.make(params, setup);
+    learner_ = entry.make(params, learner_setup(p, learner_stream_key(p.seed, p.run)));
   }
   Eigen::MatrixXd ask() {
     const std::vector<Eigen::VectorXd> thetas = learner_->ask();

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "peglab/core/errors.hpp"
-#include "peglab/learners/samples.hpp"
+#include "peglab/policies/samples.hpp"
 #include "peglab/policies/dmp.hpp"
 #include "peglab/policies/linear_gaussian.hpp"
 #include "trajectories.hpp"

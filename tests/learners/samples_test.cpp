@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "peglab/core/errors.hpp"
-#include "peglab/learners/costs.hpp"
-#include "peglab/learners/samples.hpp"
+#include "peglab/policies/costs.hpp"
+#include "peglab/policies/samples.hpp"
 #include "trajectories.hpp"
 
 namespace peglab {

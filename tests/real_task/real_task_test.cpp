@@ -77,7 +77,7 @@ TEST_CASE("real_task_pi2_path_cost_uses_the_r_of_the_cost_table") {
     overrides.learner = "pi2";
     overrides.seed = 1;
     const LearningProblem problem = load_learning_problem(catalog(), file, overrides);
-    CHECK(problem.cost.control_cost == std::stod(control_cost));
+    CHECK(problem.policy->control_cost() == std::stod(control_cost));
     const LearningResult run = run_learning(problem, {});
     REQUIRE(run.records.size() == 2u);
     return Eigen::VectorXd(run.records[1].theta - run.records[0].theta);
@@ -111,7 +111,7 @@ TEST_CASE("real_task_pi2_learns_with_three_bases_per_dof") {
   // median 208; seed 1: 48 iterations, 240 rollouts.
   const LearningProblem problem = problem_from("dmp_three_bases.toml", "pi2", 1);
   REQUIRE(problem.initial.size() == 6);
-  CHECK(problem.dmp.variance == 0.01);
+  CHECK(problem.learning_policy_params.real("variance") == 0.01);
   const LearningResult run = run_learning(problem, {});
   CHECK(run.learned);
   CHECK(run.rollouts <= 300);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "input_error.hpp"
 #include "peglab/core/errors.hpp"
@@ -58,4 +59,53 @@ TEST_CASE("params_reject_nan_non_numbers_and_fractional_integers") {
   CHECK_THROWS_AS(p.set("steps", 2.5), InputError);
   CHECK_THROWS_AS(p.set_from_string("verbose", "maybe"), InputError);
 }
+
+namespace {
+// words and lists: a text from its choices, numbers each in range, words from the
+// choices, lists of a bounded length; what was set explicitly is known
+ParamSet lists() {
+  return ParamSet("test", {text_param("engine", "box2d", {"box2d", "bullet"}, "an engine"),
+                           reals_param("centres", {0.5}, 0.0, 1.0, 1, 3, "phases"),
+                           texts_param("dofs", {"y"}, {"x", "y", "theta"}, 1, 3, "DOFs")});
+}
+}  // namespace
+
+TEST_CASE("params_words_and_lists_keep_their_defaults_until_set") {
+  ParamSet p = lists();
+  CHECK(p.text("engine") == "box2d");
+  CHECK(p.reals("centres") == std::vector<double>{0.5});
+  CHECK(p.texts("dofs") == std::vector<std::string>{"y"});
+  CHECK_FALSE(p.is_set("centres"));
+  p.set_from_string("engine", "bullet");
+  p.set_from_string("centres", "[0.25, 0.75]");
+  p.set_from_string("dofs", "x,theta");
+  CHECK(p.text("engine") == "bullet");
+  CHECK(p.reals("centres") == std::vector<double>{0.25, 0.75});
+  CHECK(p.texts("dofs") == std::vector<std::string>{"x", "theta"});
+  CHECK(p.is_set("centres"));
+  CHECK(p.value_text("centres") == "[0.25, 0.75]");
+  p.set_from_string("dofs", "[\"y\", 'theta']");  // TOML-style quotes
+  CHECK(p.texts("dofs") == std::vector<std::string>{"y", "theta"});
+  CHECK(p.describe().find("default [y]") != std::string::npos);
+}
+
+TEST_CASE("params_words_and_lists_reject_what_their_spec_does_not_allow") {
+  ParamSet p = lists();
+  std::string msg = test::input_error_of([&] { p.set_text("engine", "ode"); });
+  CHECK(msg.find("unknown value 'ode'; known: box2d, bullet") != std::string::npos);
+  msg = test::input_error_of([&] { p.set_reals("centres", {0.5, 1.5}); });
+  CHECK(msg.find("centres") != std::string::npos);
+  CHECK(msg.find("out of range [0, 1]") != std::string::npos);
+  msg = test::input_error_of([&] { p.set_reals("centres", {}); });
+  CHECK(msg.find("holds 0 values") != std::string::npos);
+  msg = test::input_error_of([&] { p.set_texts("dofs", {"x", "y", "theta", "x"}); });
+  CHECK(msg.find("1..3") != std::string::npos);
+  CHECK_THROWS_AS(p.set_from_string("centres", "[0.5, abc]"), InputError);
+  CHECK_THROWS_AS(p.set_reals("centres", {std::nan("")}), InputError);
+  CHECK(p.reals("centres") == std::vector<double>{0.5});  // unchanged by every refusal
+  // reading a parameter as another kind is the caller's mistake, not the user's
+  CHECK_THROWS_AS((void)p.real("engine"), RunError);
+  CHECK_THROWS_AS((void)p.texts("centres"), RunError);
+}
+
 }  // namespace peglab

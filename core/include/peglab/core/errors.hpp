@@ -19,6 +19,22 @@ class InputError : public std::runtime_error {
   ~InputError() override;
 };
 
+/// Bad input about one named parameter (a list too short, two lists that must agree): a
+/// caller that knows where the key was written (a file's line) names that place.
+class ParamError : public InputError {
+ public:
+  ParamError(std::string key, const std::string& message)
+      : InputError(message), key_(std::move(key)) {}
+  ParamError(const ParamError&) = default;
+  ParamError& operator=(const ParamError&) = default;
+  ~ParamError() override;
+  /// The parameter the message is about.
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
 /// A failure while running (an engine refused a model, a file could not be written).
 class RunError : public std::runtime_error {
  public:

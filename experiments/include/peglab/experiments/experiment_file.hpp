@@ -77,10 +77,10 @@ class ExperimentFile {
   std::optional<std::vector<std::vector<std::string>>> string_rows(const std::string& table,
                                                                    const std::string& key) const;
 
-  /// Sets every scalar key of table onto params (numbers and booleans); a key params
-  /// does not know, a wrong type or a value out of range is an InputError naming the
-  /// file, line and key. Sub-tables, and the keys in `elsewhere` (read by the caller,
-  /// e.g. arrays), are left alone.
+  /// Sets every key of table onto params, read as each parameter's kind (a number or
+  /// boolean, a string, an array of numbers or of strings); a key params does not know, a
+  /// wrong type or a value out of range is an InputError naming the file, line and key.
+  /// Sub-tables, and the keys in `elsewhere` (read by the caller), are left alone.
   void apply(const std::string& table, ParamSet& params,
              const std::vector<std::string>& elsewhere = {}) const;
 

@@ -1,5 +1,5 @@
 #pragma once
-// One learning problem (task, backend, policy, learner, costs) resolved from an
+// One learning problem (task, backend, learnable policy, learner, costs) resolved from an
 // experiment file, and the loop that learns it. `peglab learn` runs one; `peglab suite`
 // runs many. The loop is written once, in run_learning():
 //   iteration 0: evaluate theta_0 without noise;
@@ -17,13 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "peglab/core/policy.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/learners/learner.hpp"
-#include "peglab/learners/samples.hpp"
 #include "peglab/plugin/catalog.hpp"
-#include "peglab/policies/dmp.hpp"
-#include "peglab/policies/linear_gaussian.hpp"
 
 namespace peglab {
 
@@ -34,9 +32,12 @@ struct LearningOverrides {
   std::optional<std::uint64_t> seed;
 };
 
+/// A learning problem: which policy a learner searches on which task and engine. The
+/// policy is any learnable PolicyEntry (peglab/core/policy.hpp); nothing here knows one by
+/// name.
 struct LearningProblem {
   std::string task_name;
-  std::string policy_name;  ///< "dmp" or "linear_gaussian"
+  std::string policy_name;
   std::string backend_name;
   std::string learner_name;
   std::shared_ptr<const Task> task;
@@ -48,13 +49,14 @@ struct LearningProblem {
   LearnerEntry learner;
   const Registry<LearnerEntry>* learners = nullptr;  ///< the Catalog's, for with_learner()
   ParamSet learner_params;
+  const PolicyEntry* policy_entry = nullptr;  ///< owned by the Catalog
   ParamSet policy_params;  ///< [policy] over the policy's defaults; [policy.<learner>] not applied
-  std::vector<Dof> dofs;   ///< DMP: the DOFs whose forcing weights are learned
-  DmpConfig dmp;           ///< DMP: with the exploration the learner needs
-  DmpCostSpec cost;        ///< DMP: Q, R, terminal cost
-  LinearGaussianConfig linear;
-  Eigen::VectorXd initial;
-  std::vector<int> groups;
+  /// what the learnable policy was made from: policy_params with [policy.<learner>]
+  ParamSet learning_policy_params;
+  ParamSet cost_params;  ///< [cost] over the policy's learning-cost parameters
+  /// the policy as this learner searches it: its theta, exploration and costs
+  std::shared_ptr<const LearnablePolicy> policy;
+  Eigen::VectorXd initial;  ///< theta_0: the policy's own, or another start ([sensitivity])
   std::uint64_t seed = 1;
   std::uint64_t run = 0;  ///< the run index in the random-stream key
   int max_iterations = 100;
@@ -68,12 +70,26 @@ struct LearningProblem {
 LearningProblem load_learning_problem(const Catalog& catalog, const ExperimentFile& file,
                                       const LearningOverrides& overrides = {});
 
-/// The same problem with another learner (its [learner.<name>] table applied).
+/// The same problem with another learner (its [learner.<name>] and [policy.<name>] tables
+/// applied, the policy remade for its needs).
 LearningProblem with_learner(const LearningProblem& problem, const ExperimentFile& file,
                              const std::string& learner);
 
-/// The problem's policy (DMP or linear Gaussian) with parameters theta, without its
-/// exploration when noise_free: the policy ProblemRollouts::run runs.
+/// The same problem with one policy parameter changed (e.g. the exploration variance of a
+/// suite's landscape arrows), the policy remade. InputError if the policy has no such
+/// parameter or the value is out of its range.
+LearningProblem with_policy_param(const LearningProblem& problem, const std::string& key,
+                                  double value);
+
+/// The problem on another backend, with that backend's settings from the file.
+LearningProblem on_backend(const LearningProblem& problem, const BackendEntry& backend);
+
+/// What the problem's learner is made from: theta_0, the policy's blocks and R, and the
+/// learner's own stream key.
+LearnerSetup learner_setup(const LearningProblem& problem, const StreamKey& key);
+
+/// The problem's policy at theta, without its exploration when noise_free: the policy
+/// ProblemRollouts::run runs.
 std::unique_ptr<Policy> make_problem_policy(const LearningProblem& problem,
                                             const Eigen::VectorXd& theta, bool noise_free);
 

@@ -3,8 +3,9 @@
 // CMA-ES).
 //
 // A learner sees only numbers: the parameter vectors it proposes and, for each rollout,
-// a RolloutSample (its costs and exploration records). It never sees a task, an engine
-// or a policy object; samples.hpp turns a policy's trajectory into a RolloutSample.
+// a RolloutSample (its costs and exploration records, peglab/core/sample.hpp). It never
+// sees a task, an engine or a policy object; a learnable policy (peglab/core/policy.hpp)
+// turns its own trajectory into a RolloutSample.
 // The loop, written once by the caller (dmpbbo style):
 //
 //   for iteration = 0, 1, ...:
@@ -29,22 +30,9 @@
 
 #include "peglab/core/params.hpp"
 #include "peglab/core/random.hpp"
+#include "peglab/core/sample.hpp"
 
 namespace peglab {
-
-/// What one rollout tells a learner. Each learner reads only the fields it needs:
-/// FD reads cost; REINFORCE cost and score; PI^2 step_costs, terminal_cost, noise,
-/// basis and activation (cost only for UpdateInfo::mean_cost).
-struct RolloutSample {
-  double cost = 0.0;           ///< C(tau), the total cost of the rollout
-  Eigen::VectorXd score;       ///< sum_t grad_theta log pi(a_t|s_t) (REINFORCE), size n
-  Eigen::VectorXd step_costs;  ///< q_t, t = 0..T-1 (PI^2 state cost per step, no control cost)
-  double terminal_cost = 0.0;  ///< (PI^2) added to the last step's cost-to-go
-  Eigen::MatrixXd noise;       ///< T x n: eps_t of each parameter (PI^2, parameter exploration)
-  Eigen::MatrixXd basis;       ///< T x n: b_t entry multiplying each parameter (PI^2)
-  Eigen::MatrixXd activation;  ///< T x n: raw psi_{j,t} of each parameter's basis (PI^2)
-  bool diverged = false;       ///< flagged by the rollout's divergence guard
-};
 
 /// What one tell() did.
 struct UpdateInfo {
@@ -101,21 +89,16 @@ inline StreamKey learner_stream_key(std::uint64_t seed, std::uint64_t run) {
   return StreamKey{seed, run, 0, ~std::uint64_t{0}};
 }
 
-/// What a learner needs its rollouts to carry. Declared by its LearnerEntry, so the caller
-/// sets the policy's exploration up (or refuses a policy that cannot provide it) without
-/// knowing learners by name.
-enum class SampleNeeds {
-  cost,             ///< C(tau) of noise-free rollouts (FD perturbs theta itself)
-  score,            ///< C(tau) and the score of a stochastic policy (REINFORCE)
-  parameter_noise,  ///< per-step costs and parameter-space exploration records (PI^2)
-};
-
 struct LearnerEntry {
   std::string name;
   std::string description;  ///< one line
   SampleNeeds needs = SampleNeeds::cost;
   std::vector<ParamSpec> params;
   std::function<std::unique_ptr<Learner>(const ParamSet&, const LearnerSetup&)> make;
+  /// Sets this learner's parameters so that one ask() proposes about `rollouts` rollouts:
+  /// how one update is estimated from a fixed budget (a suite's landscape arrows). Empty:
+  /// the learner cannot make such an estimate.
+  std::function<void(ParamSet& params, int rollouts)> one_batch;
 
   ParamSet default_params() const { return ParamSet("learner '" + name + "'", params); }
 };

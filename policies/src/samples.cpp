@@ -1,9 +1,9 @@
-#include "peglab/learners/samples.hpp"
+#include "peglab/policies/samples.hpp"
 
 #include <cmath>
 
 #include "peglab/core/errors.hpp"
-#include "peglab/learners/costs.hpp"
+#include "peglab/policies/costs.hpp"
 
 namespace peglab {
 

@@ -1,7 +1,7 @@
 #pragma once
-// From a policy's trajectory to the RolloutSample a learner sees. This file and costs.hpp
-// are the only parts of learners/ that know trajectories and policies; the learners
-// themselves (fd, reinforce, pi2) see RolloutSample only.
+// From a DMP's or linear Gaussian policy's trajectory to the RolloutSample a learner sees:
+// what their learnable entries (learnable.hpp) return from SampledPolicy::sample. The
+// learners themselves see RolloutSample only.
 //
 // DMP (policies/dmp.hpp). The learned parameters are the weights of a chosen list of
 // DOFs, concatenated in that order: theta = [theta_{d0}; theta_{d1}; ...], p numbers
@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "peglab/core/rollout.hpp"
-#include "peglab/learners/learner.hpp"
+#include "peglab/core/sample.hpp"
 #include "peglab/policies/dmp.hpp"
 #include "peglab/policies/linear_gaussian.hpp"
 

@@ -1,4 +1,4 @@
-#include "peglab/learners/costs.hpp"
+#include "peglab/policies/costs.hpp"
 
 #include <cmath>
 
