@@ -2,7 +2,7 @@
 # Installed beside the libraries (RPATH $ORIGIN/../lib), with the figure script in
 # share/peglab, where an installed peglab looks for it.
 add_executable(peglab main.cpp)
-target_link_libraries(peglab PRIVATE peglab::experiments)
+target_link_libraries(peglab PRIVATE peglab::commands peglab::builtin)
 if(PEGLAB_MPI_BUILT)
   # started by mpirun/srun: one coordinator and workers (distributed/)
   target_link_libraries(peglab PRIVATE peglab::mpi)

@@ -1,5 +1,5 @@
-#include "peglab/experiments/catalog.hpp"
-#include "peglab/experiments/commands.hpp"
+#include "peglab/builtin/catalog.hpp"
+#include "peglab/commands/cli.hpp"
 #ifdef PEGLAB_WITH_MPI
 #include "peglab/distributed/mpi_messenger.hpp"
 #endif

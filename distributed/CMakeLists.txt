@@ -1,4 +1,4 @@
-# peglab::mpi - the Messenger of peglab::experiments over MPI (OpenMPI from Debian), so
+# peglab::mpi - the Messenger of peglab::study over MPI (OpenMPI from Debian), so
 # that `mpirun -n N peglab suite FILE` (or `srun`) runs one coordinator and N-1 workers.
 # Optional like the engines: without MPI (apt-get install libopenmpi-dev openmpi-bin) the
 # executable runs suites in one process, and the MPI test says it was skipped.
@@ -16,5 +16,5 @@ set(PEGLAB_MPIEXEC ${PEGLAB_MPIEXEC} PARENT_SCOPE)
 
 add_library(peglab_mpi SHARED src/mpi_messenger.cpp)
 add_library(peglab::mpi ALIAS peglab_mpi)
-target_link_libraries(peglab_mpi PUBLIC peglab::experiments PRIVATE MPI::MPI_CXX fmt::fmt)
+target_link_libraries(peglab_mpi PUBLIC peglab::study PRIVATE MPI::MPI_CXX fmt::fmt)
 peglab_library(peglab_mpi mpi)

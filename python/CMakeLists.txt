@@ -20,7 +20,7 @@ endif()
 set(PEGLAB_PYTHON_BUILT ON PARENT_SCOPE)
 
 pybind11_add_module(_peglab NO_EXTRAS src/module.cpp)
-target_link_libraries(_peglab PRIVATE peglab::experiments peglab::plugin peglab::core TBB::tbb)
+target_link_libraries(_peglab PRIVATE peglab::builtin peglab::experiments peglab::plugin peglab::core TBB::tbb)
 target_compile_options(_peglab PRIVATE -Wall -Wextra)
 set(_package_dir ${PROJECT_BINARY_DIR}/python/peglab)
 set_target_properties(_peglab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_package_dir}

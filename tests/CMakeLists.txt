@@ -7,10 +7,11 @@ add_executable(peglab_unit_tests
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
   unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp
   unit/task_scene_test.cpp unit/disturbance_test.cpp unit/distributed_suite_test.cpp
-  unit/report_test.cpp)
+  unit/report_test.cpp unit/store_test.cpp unit/stats_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
-  peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments doctest::doctest
-  fmt::fmt)
+  peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments peglab::study
+  peglab::study_learning peglab::study_dimensions peglab::study_disturbance peglab::stats
+  peglab::builtin peglab::commands doctest::doctest fmt::fmt)
 # the distributed-suite test runs the CLI tests' mini suite
 target_compile_definitions(peglab_unit_tests PRIVATE
   PEGLAB_TEST_CLI_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cli")
@@ -23,7 +24,7 @@ add_executable(peglab_conformance_tests backends/main.cpp backends/conformance_t
   backends/refinement_test.cpp backends/disturbance_test.cpp backends/multi_body_test.cpp)
 target_link_libraries(peglab_conformance_tests PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::experiments
-  doctest::doctest)
+  peglab::builtin doctest::doctest)
 peglab_configure_target(peglab_conformance_tests)
 foreach(engine BOX2D BULLET MUJOCO)
   string(TOLOWER ${engine} name)

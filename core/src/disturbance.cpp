@@ -47,12 +47,4 @@ std::vector<Disturbance> draw_disturbances(const DisturbanceSpec& spec, double m
   return out;
 }
 
-std::pair<double, double> wilson_interval(int successes, int trials) {
-  if (trials <= 0) return {0.0, 1.0};
-  const double z = 1.96, n = trials, p = successes / n;
-  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
 }  // namespace peglab

@@ -185,9 +185,9 @@ std::size_t ParamSet::index_of(std::string_view name, bool list, ParamKind kind)
 const ParamSpec& ParamSet::spec(std::string_view name) const { return specs_[index_of(name)]; }
 
 std::string ParamSet::range_text(const ParamSpec& spec) {
-  const std::string count =
-      spec.max_count >= 1000 ? fmt::format("{}+", spec.min_count)
-                             : fmt::format("{}..{}", spec.min_count, spec.max_count);
+  const std::string count = spec.max_count >= 1000
+                                ? fmt::format("{}+", spec.min_count)
+                                : fmt::format("{}..{}", spec.min_count, spec.max_count);
   switch (spec.kind) {
     case ParamKind::boolean:
       return "true or false";

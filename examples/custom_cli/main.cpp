@@ -1,6 +1,6 @@
 // my_peglab: peglab's command line with one more task, registered in code.
-#include "peglab/experiments/catalog.hpp"
-#include "peglab/experiments/commands.hpp"
+#include "peglab/builtin/catalog.hpp"
+#include "peglab/commands/cli.hpp"
 
 namespace {
 

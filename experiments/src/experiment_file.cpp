@@ -414,8 +414,8 @@ void ExperimentFile::apply(const std::string& table, ParamSet& params,
     // inline table where a value belongs is refused here
     if (const toml::table* sub = node.as_table()) {
       if (sub->is_inline()) {
-        throw InputError(fmt::format("{}'{}' must be a value, not an inline table",
-                                     where(table, name), name));
+        throw InputError(
+            fmt::format("{}'{}' must be a value, not an inline table", where(table, name), name));
       }
       continue;
     }

@@ -18,8 +18,8 @@ namespace peglab {
 namespace {
 
 const std::vector<std::string> kExperimentKeys = {
-    "task", "backend", "policy",      "learner", "seed", "jobs", "max_iterations", "stop_when_learned",
-    "description", "plugins"};
+    "task",           "backend",           "policy",      "learner", "seed", "jobs",
+    "max_iterations", "stop_when_learned", "description", "plugins"};
 
 std::vector<std::string> names_of(const auto& registry) {
   std::vector<std::string> names;
@@ -178,8 +178,8 @@ void resolve_policy_tables(LearningProblem& p, const ExperimentFile& file) {
 // serve is refused, naming what it needs and what the policy gives
 std::shared_ptr<const LearnablePolicy> learnable_for(const LearningProblem& p,
                                                      const ExperimentFile& file,
-                                                     const std::string& learner,
-                                                     SampleNeeds needs, ParamSet& params) {
+                                                     const std::string& learner, SampleNeeds needs,
+                                                     ParamSet& params) {
   const PolicyEntry& entry = *p.policy_entry;
   if (!entry.learnable.serves_needs(needs)) {
     std::string gives;
@@ -337,8 +337,8 @@ std::vector<RolloutSample> run_batch(
       std::unique_ptr<ProblemRollouts>& w = workers.local();
       if (!w) w = std::make_unique<ProblemRollouts>(problem);
       batch[k] = w->run(
-          thetas[k],
-          StreamKey{problem.seed, problem.run, static_cast<std::uint64_t>(iteration), k}, false);
+          thetas[k], StreamKey{problem.seed, problem.run, static_cast<std::uint64_t>(iteration), k},
+          false);
       tsan_release(&batch);
     });
   });
@@ -351,8 +351,9 @@ std::vector<RolloutSample> run_batch(
 LearningResult run_learning(const LearningProblem& problem,
                             const std::function<void(const IterationRecord&)>& on_iteration,
                             const std::atomic<bool>* stop) {
-  const std::unique_ptr<Learner> learner = problem.learner.make(
-      problem.learner_params, learner_setup(problem, learner_stream_key(problem.seed, problem.run)));
+  const std::unique_ptr<Learner> learner =
+      problem.learner.make(problem.learner_params,
+                           learner_setup(problem, learner_stream_key(problem.seed, problem.run)));
   tbb::task_arena arena(problem.jobs);
   tbb::enumerable_thread_specific<std::unique_ptr<ProblemRollouts>> workers;
   ProblemRollouts evaluator(problem);

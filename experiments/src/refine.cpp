@@ -205,14 +205,25 @@ std::unique_ptr<World> perturbed_world(std::unique_ptr<World> world, double eps,
   return std::make_unique<PerturbedWorld>(std::move(world), eps, key);
 }
 
-void validate_refinement(const RefinementSettings& s) {
-  const std::vector<int>& ladder = s.substeps;
+void validate_ladder(const std::vector<int>& ladder, const EpisodeSpec* episode) {
   if (ladder.size() < 2) throw InputError("refinement needs at least two physics steps");
   for (std::size_t k = 0; k < ladder.size(); ++k) {
-    if (ladder[k] < 1 || (k > 0 && ladder[k] <= ladder[k - 1])) {
-      throw InputError("refinement substeps must be >= 1 and strictly increasing");
+    if (ladder[k] < 1 || ladder[k] > kMaxSubsteps || (k > 0 && ladder[k] <= ladder[k - 1])) {
+      throw InputError(
+          fmt::format("refinement substeps must increase strictly, each in [1, {}]", kMaxSubsteps));
     }
   }
+  if (episode != nullptr && episode->physics_steps(ladder.back()) > EpisodeSpec::kMaxPhysicsSteps) {
+    throw InputError(fmt::format(
+        "a rollout of {} control steps x {} substeps is {} physics steps, more than the {} "
+        "allowed",
+        episode->horizon, ladder.back(), episode->physics_steps(ladder.back()),
+        EpisodeSpec::kMaxPhysicsSteps));
+  }
+}
+
+void validate_refinement(const RefinementSettings& s) {
+  validate_ladder(s.substeps);
   if (!(s.tolerance > 0.0) || !std::isfinite(s.tolerance)) {
     throw InputError("refinement tolerance must be finite and > 0");
   }
@@ -381,74 +392,6 @@ std::string study_csv(const RefinementStudy& st) {
     }
   }
   return out;
-}
-
-int run_refine(const Catalog& catalog, const RefineArgs& args) {
-  EpisodeSetup setup =
-      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
-                            args.policy, args.backends, args.sets, "refine on");
-  const TaskEntry& task_entry = *setup.task;
-  const PolicyEntry& policy_entry = *setup.policy;
-  const std::vector<const BackendEntry*>& backends = setup.backends;
-  RunParams& params = setup.params;
-  std::vector<std::string> names;
-  for (const BackendEntry* b : backends) names.push_back(b->name);
-  if (args.samples > 0 && !(args.perturb > 0.0)) {
-    throw InputError("--samples needs --perturb EPS > 0 (the size of the start perturbation)");
-  }
-  if (args.perturb > 0.0 && args.samples < 1) {
-    throw InputError("--perturb needs --samples N >= 1 (perturbed reruns per step)");
-  }
-  RefinementSettings settings;
-  settings.substeps = args.substeps;
-  settings.tolerance = args.tolerance;
-  settings.perturbation = args.perturb;
-  settings.samples = args.samples;
-  settings.jobs = args.jobs > 0
-                      ? args.jobs
-                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  try {
-    validate_refinement(settings);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--substeps, --tolerance, --perturb or --samples: ") + e.what());
-  }
-  std::FILE* csv = nullptr;
-  if (!args.out.empty()) {  // before any work: a bad path fails now
-    csv = std::fopen(args.out.c_str(), "w");
-    if (csv == nullptr) throw InputError("--out '" + args.out + "': cannot write this file");
-  }
-  const std::shared_ptr<const Task> task = task_entry.make(params.task);
-  const EpisodeSpec& ep = task->episode();
-
-  const EpisodeRunner run = [&](const std::string& backend, int substeps, double eps, int sample) {
-    std::unique_ptr<World> world = catalog.backends.at(backend).create(params.backend(backend));
-    if (eps > 0.0) {
-      world = perturbed_world(std::move(world), eps,
-                              StreamKey{args.seed, static_cast<std::uint64_t>(substeps), 1,
-                                        static_cast<std::uint64_t>(sample)});
-    }
-    RolloutRunner runner(std::move(world), *task, substeps);
-    const std::unique_ptr<Policy> policy = policy_entry.make(params.policy);
-    RandomStream rng(StreamKey{args.seed, 0, 0, 0});
-    StudyEpisode e;
-    runner.run(*policy, rng, e.trajectory);
-    e.success = !e.trajectory.diverged && task->success(e.trajectory);
-    return e;
-  };
-  const RefinementStudy study =
-      run_refinement(names, settings, run, ep.control_period, ep.clearance);
-  fmt::print(
-      "task {} with policy {}: {} control steps of {} s; the physics step refined from {} "
-      "to {} substeps per control step\n",
-      task_entry.name, policy_entry.name, ep.horizon, ep.control_period, settings.substeps.front(),
-      settings.substeps.back());
-  fmt::print("{}", describe_study(study));
-  if (csv != nullptr) {
-    fmt::print(csv, "{}", study_csv(study));
-    if (std::fclose(csv) != 0) throw RunError("cannot write '" + args.out + "'");
-    fmt::print("ladders: {}\n", args.out);
-  }
-  return 0;
 }
 
 }  // namespace peglab

@@ -31,7 +31,7 @@ void merge(Registry<Entry>& into, const Registry<Entry>& from, const std::string
   for (const Entry& e : from.entries()) into.add(e, origin);
 }
 
-// Every name the plugin registers must be new: checked for all four registries before any
+// Every name the plugin registers must be new: checked for every registry before any
 // is changed, so that a refused plugin leaves the catalog as it was.
 template <class Entry>
 void check_new(const Registry<Entry>& into, const Registry<Entry>& from, const std::string& origin,
@@ -42,6 +42,20 @@ void check_new(const Registry<Entry>& into, const Registry<Entry>& from, const s
                        into.origin(e.name) + " and by " + origin);
     }
   }
+}
+
+// A plugin's study draws its figures with a module beside the plugin's library (or a
+// folder relative to it), unless it names an absolute one
+void place_figures(Registry<StudyEntry>& studies, const std::string& library) {
+  Registry<StudyEntry> placed(studies.kind());
+  const std::filesystem::path folder = std::filesystem::path(library).parent_path();
+  for (StudyEntry e : studies.entries()) {
+    if (e.figures_dir.empty() || std::filesystem::path(e.figures_dir).is_relative()) {
+      e.figures_dir = (folder / e.figures_dir).lexically_normal().string();
+    }
+    placed.add(std::move(e));
+  }
+  studies = std::move(placed);
 }
 
 }  // namespace
@@ -153,10 +167,13 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
   check_new(catalog.tasks, added.tasks, origin, where);
   check_new(catalog.policies, added.policies, origin, where);
   check_new(catalog.learners, added.learners, origin, where);
+  check_new(catalog.studies, added.studies, origin, where);
+  place_figures(added.studies, canonical);
   merge(catalog.backends, added.backends, origin);
   merge(catalog.tasks, added.tasks, origin);
   merge(catalog.policies, added.policies, origin);
   merge(catalog.learners, added.learners, origin);
+  merge(catalog.studies, added.studies, origin);
   catalog.plugins.push_back({canonical, sha256_of_file(canonical), named_by});
   return catalog.plugins.back();
 }

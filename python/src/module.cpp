@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "peglab/builtin/catalog.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/core/rollout.hpp"
 #include "peglab/core/scene_recorder.hpp"
 #include "peglab/core/version.hpp"
-#include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
 #include "peglab/experiments/plugins.hpp"
@@ -208,7 +208,7 @@ class PyProblem {
     const std::vector<std::string> file_sets = assignments(sets);
     load_experiment_plugins(catalog(), path, file_sets);
     ExperimentFile file = ExperimentFile::load(path);
-    for (const std::string& a : file_sets) file.set(a);
+    apply_experiment_sets(file, catalog(), file_sets);
     problem_ = load_learning_problem(catalog(), file, LearningOverrides{backend, learner, seed});
     if (jobs < 0) throw InputError("jobs must be >= 0 (0: every core)");
     jobs_ = jobs == 0 ? tbb::this_task_arena::max_concurrency() : jobs;

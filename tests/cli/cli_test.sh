@@ -45,7 +45,7 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   # the example task plugin (tasks/push_box, README "Adding a task") runs on every engine
   expect_status 0 "push_box on $backend" "$peglab" rollout --task push_box --backend "$backend"
   expect_text "$out/stdout" "success: true" "$backend: PD pushes the box to its goal"
-  expect_status 0 "push_box far on $backend" "$peglab" rollout --task push_box --backend "$backend" --set mass=8
+  expect_status 0 "push_box far on $backend" "$peglab" rollout --task push_box --backend "$backend" --set task.mass=8
   expect_text "$out/stdout" "success: false" "$backend: a heavy box is still on its way at the horizon"
 done
 
@@ -74,9 +74,9 @@ grep -q "resolved: false" "$out/stdout" && fail "the default step flagged the fo
 
 # a physics step the task cannot resolve is refused; a coarse one it accepts is flagged
 # where the peg moves further than the clearance in one step
-expect_status 2 "1 s physics step" "$peglab" rollout --set control_period=1 --set substeps=1 --set horizon=20
+expect_status 2 "1 s physics step" "$peglab" rollout --set task.control_period=1 --set task.substeps=1 --set task.horizon=20
 expect_text "$out/stderr" "coarser than the 0.01 s the task can resolve" "a 1 s physics step is refused"
-expect_status 0 "10 ms physics step" "$peglab" rollout --set substeps=2
+expect_status 0 "10 ms physics step" "$peglab" rollout --set task.substeps=2
 expect_text "$out/stdout" "resolved: false" "the PD rollout at 10 ms is flagged unresolved"
 expect_text "$out/stdout" "391% of the clearance" "the travel per step is given against the clearance"
 
@@ -84,12 +84,12 @@ expect_status 2 "unknown backend" "$peglab" rollout --task peg_insertion --backe
 expect_text "$out/stderr" "known backends: box2d" "unknown backend lists the known ones"
 expect_status 2 "unknown task" "$peglab" rollout --task nosuch
 expect_text "$out/stderr" "known tasks: peg_insertion" "unknown task lists the known ones"
-expect_status 2 "unknown key" "$peglab" rollout --set no_such_key=1
+expect_status 2 "unknown key" "$peglab" rollout --set task.no_such_key=1
 expect_text "$out/stderr" "no_such_key" "unknown key is named"
-expect_status 2 "out of range" "$peglab" rollout --set slot_width=1000
+expect_status 2 "out of range" "$peglab" rollout --set task.slot_width=1000
 expect_text "$out/stderr" "slot_width" "out-of-range key is named"
 expect_text "$out/stderr" "\[0.1, 20\]" "out-of-range message gives the range"
-expect_status 2 "not a number" "$peglab" rollout --set horizon=abc
+expect_status 2 "not a number" "$peglab" rollout --set task.horizon=abc
 expect_status 2 "unknown policy key" "$peglab" rollout --policy dmp --set policy.nope=1
 expect_status 2 "bad usage" "$peglab" rollout --no-such-flag
 expect_status 2 "no subcommand" "$peglab"
@@ -120,7 +120,7 @@ expect_status 0 "refine perturbed" "$peglab" refine --policy dmp --set policy.th
   --substeps 8,16 --backends box2d --perturb 1e-6 --samples 2
 expect_text "$out/stdout" "perturbed (1e-06, 2 each)" "refine reports the perturbed reruns"
 expect_status 2 "refine decreasing ladder" "$peglab" refine --substeps 8,4 --out "$out/never.csv"
-expect_text "$out/stderr" "strictly increasing" "refine says what is wrong with the ladder"
+expect_text "$out/stderr" "increase strictly" "refine says what is wrong with the ladder"
 [ -e "$out/never.csv" ] && fail "a refused refine wrote its --out file"
 expect_status 2 "refine samples without perturb" "$peglab" refine --samples 3
 expect_status 2 "refine unknown backend" "$peglab" refine --backends nosuch

@@ -18,9 +18,11 @@ prefix="$out/prefix"
 cmake --install "$build" --prefix "$prefix" >"$out/install.log" 2>&1 || { cat "$out/install.log"; fail "cmake --install"; }
 for f in bin/peglab lib/libpeglab_core.so lib/libpeglab_plugin.so lib/libpeglab_experiments.so \
   include/peglab/core/world.hpp include/peglab/core/version.hpp include/peglab/plugin/plugin.hpp \
-  include/peglab/experiments/commands.hpp lib/cmake/peglab/peglabConfig.cmake \
+  include/peglab/commands/cli.hpp include/peglab/study/study.hpp \
+  include/peglab/studies/learning.hpp lib/cmake/peglab/peglabConfig.cmake \
   lib/cmake/peglab/peglabConfigVersion.cmake lib/cmake/peglab/peglabTargets.cmake \
-  lib/cmake/peglab/PeglabPlugin.cmake share/peglab/plot_suite.py; do
+  lib/cmake/peglab/PeglabPlugin.cmake share/peglab/figures/plot_suite.py \
+  share/peglab/figures/peglab_plots.py share/peglab/figures/learning_figures.py; do
   [ -e "$prefix/$f" ] || fail "the prefix lacks $f"
 done
 # no engine header in the public interface

@@ -72,6 +72,7 @@ task = "flawed_box"
 policy = "dmp"
 learner = "pi2"
 max_iterations = 2
+[policy]
 learned_dofs = ["x"]
 [task]
 mistake = 6

@@ -84,15 +84,15 @@ for case in "1|the task's actuated body 'box' is fixed" \
   "4|the task's goal (1, 0, 0, 0, 0, 0) lies outside its divergence bounds (position_bound 0.5"; do
   mistake="${case%%|*}"
   message="${case#*|}"
-  expect_status 1 "check-task, mistake $mistake" "$peglab" --plugin "$extra" check-task flawed_box --set mistake="$mistake"
+  expect_status 1 "check-task, mistake $mistake" "$peglab" --plugin "$extra" check-task flawed_box --set task.mistake="$mistake"
   expect_text "$out/stdout" "FAIL  scene: $message" "check-task names mistake $mistake"
-  expect_status 2 "rollout, mistake $mistake" "$peglab" --plugin "$extra" rollout --task flawed_box --set mistake="$mistake"
+  expect_status 2 "rollout, mistake $mistake" "$peglab" --plugin "$extra" rollout --task flawed_box --set task.mistake="$mistake"
   expect_text "$out/stderr" "$message" "a rollout refuses mistake $mistake"
 done
 # a declared state cost that a learner would trust though it is negative
-expect_status 1 "check-task, mistake 6" "$peglab" --plugin "$extra" check-task flawed_box --set mistake=6
+expect_status 1 "check-task, mistake 6" "$peglab" --plugin "$extra" check-task flawed_box --set task.mistake=6
 expect_text "$out/stdout" "FAIL  mujoco: the task's state cost: the task's state cost at step 50 is -1: it must be finite and >= 0" "check-task names mistake 6"
-expect_status 1 "rollout, mistake 6" "$peglab" --plugin "$extra" rollout --task flawed_box --set mistake=6
+expect_status 1 "rollout, mistake 6" "$peglab" --plugin "$extra" rollout --task flawed_box --set task.mistake=6
 expect_text "$out/stderr" "the task's state cost at step 50 is -1" "a rollout refuses mistake 6"
 expect_status 1 "check-task with a policy that is not reproducible" "$peglab" --plugin "$extra" check-task flawed_box --policy restless
 expect_text "$out/stdout" "FAIL  box2d: rerun on the same world (after reset) bit-identical: the rerun differs" "a rerun that differs is caught"

@@ -16,8 +16,8 @@ sim = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(sim)
 
 
-def unit(key, kind, seconds, expected=None):
-    return (key, kind, seconds, expected)
+def unit(key, phase, seconds, expected=None):
+    return (key, "unit", phase, seconds, expected)
 
 
 class Schedules(unittest.TestCase):
@@ -46,45 +46,53 @@ class Schedules(unittest.TestCase):
         self.assertAlmostEqual(sim.dynamic([1, 1], 2, 0.5), 2.0)
 
     def test_phases_meet_at_a_barrier(self):
-        units = [unit("learn/a", "learning", 4, 4), unit("learn/b", "learning", 1, 1),
-                 unit("transfer/a", "transfer", 1, 1), unit("transfer/b", "transfer", 1, 1)]
+        units = [unit("learn/a", 1, 4, 4), unit("learn/b", 1, 1, 1),
+                 unit("transfer/a", 2, 1, 1), unit("transfer/b", 2, 1, 1)]
         r = sim.simulate(units, 2, 0.0, 8)
         # phase 1 ends at 4 (not 1 + ...): phase 2 starts there, both at once -> 5
         self.assertAlmostEqual(r["queue, largest first"], 5.0)
         self.assertAlmostEqual(r["lower bound"], 4.0 + 1.0)
 
-    def test_noise_runs_wait_for_the_learned_policies(self):
-        # [stability] reruns learned policies under execution noise: phase 2, like pushes
-        units = [unit("learn/a", "learning", 4, 4), unit("learn/b", "learning", 1, 1),
-                 unit("stability/a", "stability", 1, 1)]
+    def test_the_phase_comes_from_the_store_not_the_kind(self):
+        # a unit of any kind marked phase 2 waits for the barrier
+        units = [unit("a", 1, 4, 4), unit("b", 1, 1, 1), ("c", "anything", 2, 1, 1)]
         r = sim.simulate(units, 2, 0.0, 8)
         # after the barrier at 4 -> 5; in phase 1 it would fit beside the 4 and end at 4
         self.assertAlmostEqual(r["queue, largest first"], 5.0)
+        self.assertEqual([u[0] for u in sim.suite_order([units[2], units[0]])], ["a", "c"])
 
     def test_largest_first_uses_the_expected_cost_not_the_duration(self):
         # the estimate puts the short unit first: its order, not the true durations
-        units = [unit("learn/a", "learning", 1, 10), unit("learn/b", "learning", 1, 10),
-                 unit("learn/c", "learning", 4, 1)]
+        units = [unit("learn/a", 1, 1, 10), unit("learn/b", 1, 1, 10), unit("learn/c", 1, 4, 1)]
         r = sim.simulate(units, 2, 0.0, 8)
         self.assertAlmostEqual(r["queue, largest first"], 5.0)  # 1|1, then 4 at 1
 
 
 class Store(unittest.TestCase):
-    def test_reads_durations_and_refuses_a_store_without_them(self):
+    def test_reads_durations_and_phases_and_refuses_a_store_without_them(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "results.sqlite")
             db = sqlite3.connect(path)
             db.execute("CREATE TABLE runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT, "
-                       "unit_id TEXT, seconds REAL, expected_cost REAL)")
-            db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/1', 'learning', '', 'x', 2.5, 7)")
+                       "unit_id TEXT, phase INTEGER, seconds REAL, expected_cost REAL)")
+            db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/1', 'learning', '', 'x', 1, "
+                       "2.5, 7)")
             db.commit()
             got = sim.load(path)
-            self.assertEqual(sim.measured_units(got), [("learn/g/box2d/pi2/1", "learning", 2.5, 7.0)])
-            db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/2', 'learning', '', 'y', NULL, 7)")
+            self.assertEqual(sim.measured_units(got),
+                             [("learn/g/box2d/pi2/1", "learning", 1, 2.5, 7.0)])
+            db.execute("INSERT INTO runs VALUES('learn/g/box2d/pi2/2', 'learning', '', 'y', 1, "
+                       "NULL, 7)")
             db.commit()
-            got = sim.load(path)
             with self.assertRaises(SystemExit):
-                sim.measured_units(got)
+                sim.measured_units(sim.load(path))
+            old = os.path.join(d, "old.sqlite")
+            db = sqlite3.connect(old)
+            db.execute("CREATE TABLE runs(key TEXT PRIMARY KEY, kind TEXT, finished_at TEXT, "
+                       "unit_id TEXT, seconds REAL, expected_cost REAL)")
+            db.commit()
+            with self.assertRaises(SystemExit):
+                sim.measured_units(sim.load(old))
 
 
 if __name__ == "__main__":

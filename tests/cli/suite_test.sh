@@ -18,7 +18,8 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
   fail "suite a exited $? ($(tail -3 "$out/a.log"))"
 [ -f "$out/a/report.md" ] || fail "no report.md"
 grep -q "## Learning: dmp" "$out/a/report.md" || fail "report has no learning table"
-grep -q "## The seed report's claims, checked" "$out/a/report.md" || fail "report has no claims"
+grep -q "## Claims, checked" "$out/a/report.md" || fail "report has no claims"
+grep -q "## Appendix: the input files" "$out/a/report.md" || fail "report has no appendix"
 grep -q "Figures were not made" "$out/a/report.md" || fail "report does not say figures are missing"
 grep -q "## Discretisation: what changes with the physics step" "$out/a/report.md" ||
   fail "report has no Discretisation part"
@@ -178,9 +179,14 @@ grep -q "exists and is not a folder" "$out/m.log" || fail "--out file message: $
 # with figures, when matplotlib is there
 if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   "$peglab" suite "$suite" --out "$out/f" --jobs 2 >"$out/f.log" 2>&1 || fail "suite f exited $?"
-  for fig in fig1_filmstrip fig2_fd fig4_pi2 fig5_dmp fig5_dmp_changed; do
+  for fig in fig1_filmstrip arrows_fd arrows_pi2 fig5_dmp fig5_dmp_changed refinement \
+    transfer transfer_reference robustness stability sensitivity dimensions; do
     [ -s "$out/f/figures/$fig.png" ] || fail "figures/$fig.png missing"
-    grep -q "figures/$fig.png" "$out/f/report.md" || fail "report does not link $fig.png"
+  done
+  # every figure that is drawn is shown: each PNG of figures/ is linked from the report
+  for png in "$out"/f/figures/*.png; do
+    grep -qF "(figures/$(basename "$png"))" "$out/f/report.md" ||
+      fail "report does not show $(basename "$png")"
   done
   # no shell: a folder named with quotes, spaces, a ';' command and non-ASCII letters works
   # end to end and runs nothing it names

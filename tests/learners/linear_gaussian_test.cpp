@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "peglab/core/errors.hpp"
-#include "peglab/policies/samples.hpp"
 #include "peglab/policies/dmp.hpp"
 #include "peglab/policies/linear_gaussian.hpp"
+#include "peglab/policies/samples.hpp"
 #include "trajectories.hpp"
 
 namespace peglab {

@@ -3,7 +3,7 @@
 # seed. Needs the Box2D backend.
 if(PEGLAB_WITH_BOX2D)
   add_executable(peglab_real_task_tests real_task_test.cpp)
-  target_link_libraries(peglab_real_task_tests PRIVATE peglab::experiments doctest::doctest)
+  target_link_libraries(peglab_real_task_tests PRIVATE peglab::experiments peglab::builtin doctest::doctest)
   target_compile_definitions(peglab_real_task_tests PRIVATE
     PEGLAB_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
   peglab_configure_target(peglab_real_task_tests)

@@ -22,7 +22,7 @@
 #include <cstdint>
 #include <string>
 
-#include "peglab/experiments/catalog.hpp"
+#include "peglab/builtin/catalog.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
 

@@ -1,5 +1,5 @@
 // The coordinator/worker protocol of a suite over several processes, with the processes
-// as threads of this one and the messages in memory (peglab/experiments/messenger.hpp):
+// as threads of this one and the messages in memory (peglab/study/messenger.hpp):
 // the same code paths as under mpirun, without MPI, so that they also run under the
 // sanitizers (where MPI is configured out). tests/cli/mpi_test.sh runs them over MPI.
 
@@ -12,10 +12,10 @@
 #include <sstream>
 #include <thread>
 
+#include "peglab/builtin/catalog.hpp"
 #include "peglab/core/errors.hpp"
-#include "peglab/experiments/catalog.hpp"
-#include "peglab/experiments/messenger.hpp"
-#include "peglab/experiments/suite.hpp"
+#include "peglab/study/messenger.hpp"
+#include "peglab/study/suite.hpp"
 
 namespace fs = std::filesystem;
 using namespace peglab;

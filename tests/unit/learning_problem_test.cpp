@@ -6,8 +6,8 @@
 #include <string>
 
 #include "input_error.hpp"
+#include "peglab/builtin/catalog.hpp"
 #include "peglab/core/errors.hpp"
-#include "peglab/experiments/catalog.hpp"
 #include "peglab/experiments/experiment_file.hpp"
 #include "peglab/experiments/learning.hpp"
 

@@ -2,9 +2,9 @@
 
 #include <string>
 
+#include "peglab/builtin/catalog.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/core/registry.hpp"
-#include "peglab/experiments/catalog.hpp"
 
 namespace peglab {
 namespace {

@@ -1,17 +1,22 @@
-// The suite report's section-6 verdicts computed from stores written here (known answers),
-// without running anything: the higher-dimension rule and its counting of repeated runs, and
-// the disturbance studies' counting of repeated policies.
+// The section-6 studies' report parts computed from stores written here (known answers),
+// without running anything: the higher-dimension rule and its counting of repeated runs,
+// and the disturbance studies' counting of repeated policies. The studies are loaded from a
+// suite file as a suite loads them (peglab/study/study.hpp).
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
 #include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <memory>
 #include <string>
 
-#include "peglab/experiments/report.hpp"
-#include "peglab/experiments/store.hpp"
+#include "peglab/builtin/catalog.hpp"
+#include "peglab/studies/dimensions.hpp"
+#include "peglab/studies/disturbance.hpp"
+#include "peglab/studies/learning.hpp"
+#include "peglab/study/study.hpp"
 
 namespace fs = std::filesystem;
 using namespace peglab;
@@ -24,8 +29,53 @@ struct Scratch {
     dir = fs::temp_directory_path() / fmt::format("peglab_report_test_{}", ::getpid());
     fs::remove_all(dir);
     fs::create_directories(dir);
+    std::ofstream(dir / "linear.toml")
+        << "[experiment]\npolicy = \"linear_gaussian\"\nlearner = \"reinforce\"\n[task]\n"
+           "substeps = 8\nhorizon = 50\n";
   }
   ~Scratch() { fs::remove_all(dir); }
+};
+
+// The suite file's studies, loaded as a suite loads them (the learning study first)
+struct Loaded {
+  Catalog catalog = builtin_catalog();
+  std::shared_ptr<SuiteContext> context;
+  Loaded(const fs::path& dir, const std::string& tables) {
+    const std::string text = fmt::format(
+        "[suite]\nbackends = [\"box2d\"]\nseeds = [1, 2, 3]\n[learning.dmp]\n"
+        "experiment = \"{}/mini_dmp.toml\"\nlearners = [\"pi2\", \"reinforce\", "
+        "\"fd\"]\n[learning.linear]\nexperiment = \"{}\"\nlearners = "
+        "[\"reinforce\"]\n{}",
+        PEGLAB_TEST_CLI_DIR, (dir / "linear.toml").string(), tables);
+    auto file = std::make_shared<ExperimentFile>(
+        ExperimentFile::parse(text, (dir / "suite.toml").string()));
+    context = std::make_shared<SuiteContext>(catalog, file, std::vector<std::string>{"box2d"},
+                                             std::vector<std::uint64_t>{1, 2, 3});
+    for (const StudyEntry* e : {&catalog.studies.at("learning"), &catalog.studies.at("robustness"),
+                                &catalog.studies.at("dimensions")}) {
+      if (auto study = e->load(*context)) context->add(e->name, std::move(study));
+    }
+  }
+  const Study& study(const std::string& name) const {
+    for (const auto& [n, s] : context->studies()) {
+      if (n == name) return *s;
+    }
+    throw std::runtime_error("no study " + name);
+  }
+  // a store with every loaded study's tables
+  std::unique_ptr<ResultStore> store(const fs::path& path) const {
+    auto s = std::make_unique<ResultStore>(path.string());
+    for (const auto& [n, study] : context->studies()) s->declare(study->tables());
+    return s;
+  }
+  // the study's report part, its claims after it
+  std::string report(const std::string& name, const ResultStore& s, const fs::path& dir) const {
+    ReportWriter w((dir / "figures").string());
+    study(name).report(s, w);
+    std::string text = w.body();
+    for (const std::string& c : w.claims()) text += c + "\n";
+    return text;
+  }
 };
 
 // one dimensions row; learned runs take `rollouts` to succeed, the others none
@@ -33,46 +83,43 @@ void add_run(ResultStore& store, const std::string& learner, int bases, const st
              int seed, bool learned, long long rollouts, double final_cost) {
   const std::string key =
       fmt::format("dimensions/dmp/{}/{}/box2d/{}/{}", bases, dofs, learner, seed);
-  store.commit_run(
-      key, "dimensions",
-      {StoreRows{"dimensions",
-                 {{key, std::string("dmp"), std::string("box2d"), learner,
-                   static_cast<long long>(seed), static_cast<long long>(bases), dofs,
-                   static_cast<long long>(bases * (dofs == "y+theta" ? 2 : 3)),
-                   static_cast<long long>(learned), learned ? StoreValue{rollouts} : StoreValue{},
-                   10LL, final_cost}}}});
+  StoreRows rows("dimensions");
+  rows.add({{"key", key},
+            {"grp", std::string("dmp")},
+            {"backend", std::string("box2d")},
+            {"learner", learner},
+            {"seed", static_cast<long long>(seed)},
+            {"bases", static_cast<long long>(bases)},
+            {"dofs", dofs},
+            {"parameters", static_cast<long long>(bases * (dofs == "y+theta" ? 2 : 3))},
+            {"learned", static_cast<long long>(learned)},
+            {"rollouts_to_success", learned ? StoreValue{rollouts} : StoreValue{}},
+            {"iterations", 10LL},
+            {"final_noise_free_cost", final_cost}});
+  store.commit_run(key, "dimensions", {rows});
 }
 
-std::string report_of(const ResultStore& store, const fs::path& dir) {
-  ReportInputs in;
-  in.suite_path = "dims.toml";
-  in.backends = {"box2d"};
-  in.seeds = {1, 2, 3};
-  in.dimensions = true;
-  in.figures_dir = (dir / "figures").string();
-  write_report(store, in, (dir / "report.md").string());
-  std::ifstream f(dir / "report.md");
-  std::stringstream text;
-  text << f.rdbuf();
-  return text.str();
-}
+const char* kDimensions =
+    "[dimensions]\ngroup = \"dmp\"\nbases = [1, 10]\ndofs = [[\"y\", \"theta\"], [\"x\", \"y\", "
+    "\"theta\"]]\n";
 
 }  // namespace
 
 TEST_CASE("report: the higher-dimension verdict pools DOF sets at the largest p") {
   Scratch scratch;
-  ResultStore store((scratch.dir / "results.sqlite").string());
+  const Loaded suite(scratch.dir, kDimensions);
+  const auto store = suite.store(scratch.dir / "results.sqlite");
   // reinforce learns everywhere: 6 distinct runs at p = 10 -> Wilson [0.61, 1] > 1/2
   // pi2 learns at p = 1 only: 0/6 at p = 10 -> [0, 0.39] < 1/2
   for (const char* dofs : {"y+theta", "x+y+theta"}) {
     for (int seed = 1; seed <= 3; ++seed) {
       for (int p : {1, 10}) {
-        add_run(store, "reinforce", p, dofs, seed, true, 100 + 10 * seed, 1000.0 + seed);
-        add_run(store, "pi2", p, dofs, seed, p == 1, 200 + 10 * seed, 2000.0 + seed + p);
+        add_run(*store, "reinforce", p, dofs, seed, true, 100 + 10 * seed, 1000.0 + seed);
+        add_run(*store, "pi2", p, dofs, seed, p == 1, 200 + 10 * seed, 2000.0 + seed + p);
       }
     }
   }
-  const std::string r = report_of(store, scratch.dir);
+  const std::string r = suite.report("dimensions", *store, scratch.dir);
   CHECK(r.find("## Higher-dimensional policies (the seed's section 6)") != std::string::npos);
   CHECK(r.find("| box2d | reinforce | x+y+theta (30) | 3/3, 120 | 3/3, 120 |") !=
         std::string::npos);
@@ -87,12 +134,13 @@ TEST_CASE("report: the higher-dimension verdict pools DOF sets at the largest p"
 
 TEST_CASE("report: runs of one cell with identical results count once") {
   Scratch scratch;
-  ResultStore store((scratch.dir / "results.sqlite").string());
+  const Loaded suite(scratch.dir, kDimensions);
+  const auto store = suite.store(scratch.dir / "results.sqlite");
   // a noise-free learner: every seed gives the same run, learned in 96 rollouts
   for (const char* dofs : {"y+theta", "x+y+theta"}) {
-    for (int seed = 1; seed <= 3; ++seed) add_run(store, "fd", 10, dofs, seed, true, 96, 500.0);
+    for (int seed = 1; seed <= 3; ++seed) add_run(*store, "fd", 10, dofs, seed, true, 96, 500.0);
   }
-  const std::string r = report_of(store, scratch.dir);
+  const std::string r = suite.report("dimensions", *store, scratch.dir);
   CHECK(r.find("| box2d | fd | y+theta (20) | 1/1 (×3), 96 |") != std::string::npos);
   // 2 distinct runs, not 6: [0.34, 1.00] straddles one half
   CHECK(r.find("- box2d, fd: at p = 10, 2/2 distinct runs learned [0.34, 1.00] — inconclusive") !=
@@ -107,59 +155,76 @@ void add_pushed_run(ResultStore& store, const std::string& policy, const std::st
                     int seed, const std::string& theta, long long at_zero, long long at_one) {
   const std::string group = policy == "dmp" ? "dmp" : "linear";
   const std::string key = fmt::format("learn/{}/box2d/{}/{}", group, learner, seed);
-  store.commit_run(
-      key, "learning",
-      {StoreRows{"learning_runs",
-                 {{key, group, policy, std::string("box2d"), learner, static_cast<long long>(seed),
-                   1LL, StoreValue{50LL}, 10LL, 1.0, theta}}}});
-  const std::string pushed = fmt::format("robustness/{}/box2d/{}/{}", group, learner, seed);
-  StoreRows rows{"robustness", {}};
+  StoreRows run("learning_runs");
+  run.add({{"key", key},
+           {"grp", group},
+           {"policy", policy},
+           {"backend", std::string("box2d")},
+           {"learner", learner},
+           {"seed", static_cast<long long>(seed)},
+           {"learned", 1LL},
+           {"rollouts_to_success", 50LL},
+           {"iterations", 10LL},
+           {"final_noise_free_cost", 1.0},
+           {"theta", theta}});
+  store.commit_run(key, "learning", {run});
+  StoreRows rows("robustness");
   for (const auto& [m, k] : {std::pair{0.0, at_zero}, std::pair{1.0, at_one}}) {
-    rows.rows.push_back({group, policy, std::string("box2d"), learner, static_cast<long long>(seed),
-                         m, 10LL, k, 0LL});
+    rows.add({{"grp", group},
+              {"policy", policy},
+              {"backend", std::string("box2d")},
+              {"learner", learner},
+              {"seed", static_cast<long long>(seed)},
+              {"magnitude", m},
+              {"samples", 10LL},
+              {"successes", k},
+              {"diverged", 0LL}});
   }
-  store.commit_run(pushed, "robustness", {rows});
+  store.commit_run(fmt::format("robustness/{}/box2d/{}/{}", group, learner, seed), "robustness",
+                   {rows});
 }
 
 }  // namespace
 
 TEST_CASE("report: a repeated learned policy counts once under disturbances") {
   Scratch scratch;
-  ResultStore store((scratch.dir / "results.sqlite").string());
+  const Loaded suite(scratch.dir,
+                     "[robustness]\ngroups = [\"dmp\", \"linear\"]\nmagnitudes = [0, 1]\n"
+                     "direction = \"lateral\"\nsamples = 10\n");
+  const auto store = suite.store(scratch.dir / "results.sqlite");
   // FD (noise-free) learns one policy for seeds 1-3, which fails every push; REINFORCE
   // learns three distinct policies, which stand every push
   for (int seed = 1; seed <= 3; ++seed) {
-    add_pushed_run(store, "dmp", "fd", seed, "0.5;0.25", 10, 0);
-    add_pushed_run(store, "dmp", "reinforce", seed, fmt::format("0.{};0.25", seed), 10, 10);
+    add_pushed_run(*store, "dmp", "fd", seed, "0.5;0.25", 10, 0);
+    add_pushed_run(*store, "dmp", "reinforce", seed, fmt::format("0.{};0.25", seed), 10, 10);
   }
-  add_pushed_run(store, "linear_gaussian", "reinforce", 1, "1;2;3", 10, 10);
+  add_pushed_run(*store, "linear_gaussian", "reinforce", 1, "1;2;3", 10, 10);
 
   // the CSV's view: a repeat names the first seed of its policy
-  const auto same = store.query("SELECT learner, seed, same_policy_as FROM (" +
-                                disturbance_rows_query("robustness") +
-                                ") WHERE magnitude = 1 ORDER BY learner, grp, seed");
-  REQUIRE(same.size() == 7);
-  CHECK(same[0] == std::vector<std::string>{"fd", "1", "1"});
-  CHECK(same[1] == std::vector<std::string>{"fd", "2", "1"});
-  CHECK(same[2] == std::vector<std::string>{"fd", "3", "1"});
-  CHECK(same[3] == std::vector<std::string>{"reinforce", "1", "1"});
-  CHECK(same[4] == std::vector<std::string>{"reinforce", "2", "2"});
-  CHECK(same[5] == std::vector<std::string>{"reinforce", "3", "3"});
-
-  ReportInputs in;
-  in.suite_path = "pushes.toml";
-  in.backends = {"box2d"};
-  in.seeds = {1, 2, 3};
-  in.disturbances = {ReportDisturbance{"robustness", "lateral impulses", false}};
-  in.figures_dir = (scratch.dir / "figures").string();
-  write_report(store, in, (scratch.dir / "report.md").string());
-  std::ifstream f(scratch.dir / "report.md");
-  std::stringstream text;
-  text << f.rdbuf();
-  const std::string r = text.str();
+  suite.study("robustness").export_csv(*store, scratch.dir);
+  std::ifstream csv(scratch.dir / "robustness.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  CHECK(header ==
+        "group,policy,backend,learner,seed,magnitude,samples,successes,diverged,"
+        "same_policy_as");
+  std::vector<std::string> fd_rows;
+  while (std::getline(csv, line)) {
+    if (line.find(",fd,") != std::string::npos && line.find(",1,10,0,0,") != std::string::npos) {
+      fd_rows.push_back(line);
+    }
+  }
+  CHECK(fd_rows == std::vector<std::string>{"dmp,dmp,box2d,fd,1,1,10,0,0,1",
+                                            "dmp,dmp,box2d,fd,2,1,10,0,0,1",
+                                            "dmp,dmp,box2d,fd,3,1,10,0,0,1"});
   // 4 distinct policies of 6 runs: 30/40 at magnitude 1 (Wilson [0.60, 0.86]), never below
   // one half; counting FD three times would give 30/60 and a 50% magnitude of 1
+  const std::string r = suite.report("robustness", *store, scratch.dir);
   CHECK(r.find("| box2d | dmp | 4 (6) | 0: 40/40 [0.91, 1.00]; 1: 30/40 [0.60, 0.86] | above "
                "the grid |") != std::string::npos);
   CHECK(r.find("| box2d | linear_gaussian | 1 (1) | 0: 10/10") != std::string::npos);
+  // and the pooled curve in the summary the figure draws
+  std::ifstream summary(scratch.dir / "robustness_summary.csv");
+  std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  CHECK(text.find("box2d,dmp,1,4,6,30,40,0.75,") != std::string::npos);
 }

@@ -57,7 +57,4 @@ std::vector<Disturbance> draw_disturbances(const DisturbanceSpec& spec, double m
 /// The stream id of disturbance draws (StreamKey::run), apart from learners' and rollouts'.
 inline constexpr std::uint64_t kDisturbanceStream = 0x6469737475726200ull;  // "disturb"
 
-/// Wilson score interval for k successes in n trials at 95% (z = 1.96): {low, high}.
-std::pair<double, double> wilson_interval(int successes, int trials);
-
 }  // namespace peglab

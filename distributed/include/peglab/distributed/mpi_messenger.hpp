@@ -1,9 +1,9 @@
 #pragma once
-// peglab::mpi: a Messenger (peglab/experiments/messenger.hpp) over MPI_COMM_WORLD.
+// peglab::mpi: a Messenger (peglab/study/messenger.hpp) over MPI_COMM_WORLD.
 
 #include <memory>
 
-#include "peglab/experiments/messenger.hpp"
+#include "peglab/study/messenger.hpp"
 
 namespace peglab {
 

@@ -108,6 +108,7 @@ class ProblemRollouts {
   const Trajectory& trajectory() const { return trajectory_; }
   /// Whether the last run succeeded (and did not diverge).
   bool succeeded() const;
+  const LearningProblem& problem() const { return problem_; }
   /// Outside pushes in the following runs (RolloutRunner::set_disturbances).
   void set_disturbances(std::vector<Disturbance> disturbances) {
     runner_.set_disturbances(std::move(disturbances));

@@ -32,7 +32,6 @@
 #include <vector>
 
 #include "peglab/core/rollout.hpp"
-#include "peglab/plugin/catalog.hpp"
 
 namespace peglab {
 
@@ -105,8 +104,16 @@ struct RefinementStudy {
   std::vector<bool> outcomes_agree;
 };
 
-/// InputError unless the ladder has two or more strictly increasing substeps >= 1, the
-/// tolerance is finite and > 0 and the perturbation and samples are >= 0.
+/// The most physics substeps per control step a refinement ladder may ask for.
+inline constexpr int kMaxSubsteps = 100000;
+
+/// InputError unless the ladder has two or more strictly increasing substeps in [1,
+/// kMaxSubsteps] and, given an episode, its finest rung keeps a rollout within
+/// EpisodeSpec::kMaxPhysicsSteps. The one check of `peglab refine --substeps` and a
+/// suite's [refinement] substeps.
+void validate_ladder(const std::vector<int>& ladder, const EpisodeSpec* episode = nullptr);
+
+/// validate_ladder, and the tolerance finite and > 0, the perturbation and samples >= 0.
 void validate_refinement(const RefinementSettings& settings);
 
 /// Runs the ladder on every backend (episodes in parallel) and analyses it as above.
@@ -132,22 +139,5 @@ std::unique_ptr<World> perturbed_world(std::unique_ptr<World> world, double eps,
 std::string describe_study(const RefinementStudy& study);
 /// One CSV row per backend and rung (header included).
 std::string study_csv(const RefinementStudy& study);
-
-struct RefineArgs {
-  std::string task = "peg_insertion";
-  std::vector<std::string> backends;  ///< empty: every built backend
-  std::string policy = "pd";
-  std::vector<std::string> sets;
-  std::uint64_t seed = 0;
-  std::vector<int> substeps = default_substep_ladder();
-  double tolerance = 0.01;
-  double perturb = 0.0;
-  int samples = 0;
-  int jobs = 0;  ///< 0: one per core
-  std::string out;
-};
-
-/// `peglab refine`.
-int run_refine(const Catalog& catalog, const RefineArgs& args);
 
 }  // namespace peglab

@@ -1,7 +1,13 @@
 #pragma once
-// Resolving "key=value" settings onto the parameters of a task, a policy and backends:
-// a bare key is a task parameter, "policy.<key>" a policy parameter and
-// "<backend>.<key>" an engine setting of that backend.
+// The one --set grammar of every command, "<table>.<key>=<value>":
+//   task.<key>       a task parameter       (task.horizon=50)
+//   policy.<key>     a policy parameter     (policy.theta_y=1.5)
+//   <backend>.<key>  an engine setting      (box2d.velocity_iterations=20; backend.box2d.<key>
+//                    is the same, as an experiment file's [backend.box2d] spells it)
+// and, for what reads an experiment file (learn, robustness, Python's Problem, a suite's
+// `sets`), any other table of the file as written there: experiment.max_iterations=5,
+// learner.pi2.h=5, policy.pi2.variance=0.01, cost.state_cost=10, disturbance.samples=5.
+// A bare key is refused, with its prefixed spelling suggested.
 
 #include <string>
 #include <utility>
@@ -12,6 +18,8 @@
 #include "peglab/core/policy.hpp"
 #include "peglab/core/registry.hpp"
 #include "peglab/core/task.hpp"
+#include "peglab/experiments/experiment_file.hpp"
+#include "peglab/plugin/catalog.hpp"
 
 namespace peglab {
 
@@ -24,8 +32,22 @@ struct RunParams {
   const ParamSet& backend(const std::string& name) const;
 };
 
-/// Applies each "key=value" in order; throws InputError naming the key on any problem.
+/// Applies each "table.key=value" in order (task, policy, a backend in use); throws
+/// InputError naming the assignment on any problem.
 void apply_settings(RunParams& params, const std::vector<std::string>& assignments);
+
+/// An assignment for an experiment file (ExperimentFile::set): "<backend>.<key>=v" becomes
+/// "backend.<backend>.<key>=v", every other table is the file's own; a bare key, or one
+/// without '=', is an InputError suggesting the prefixed spelling. `origin` replaces
+/// "--set '<assignment>'" in the message (e.g. a suite file's line).
+std::string experiment_assignment(const Catalog& catalog, const std::string& assignment,
+                                  const std::string& origin = "");
+
+/// Each assignment onto file, as experiment_assignment spells it; errors name the
+/// assignment as the user wrote it ("--set '<assignment>'"), or `origin` when given.
+void apply_experiment_sets(ExperimentFile& file, const Catalog& catalog,
+                           const std::vector<std::string>& assignments,
+                           const std::string& origin = "");
 
 /// The backends a command runs on (its --backends): every built one when names is empty,
 /// else the named ones in order. InputError for an unknown name, one not built into this

@@ -1,6 +1,6 @@
 #pragma once
-// The registries of one program: what backends, tasks, policies and learners it knows,
-// and the plugins that added to them (peglab/plugin/plugin.hpp).
+// The registries of one program: what backends, tasks, policies, learners and suite
+// studies it knows, and the plugins that added to them (peglab/plugin/plugin.hpp).
 
 #include <string>
 #include <vector>
@@ -10,6 +10,7 @@
 #include "peglab/core/registry.hpp"
 #include "peglab/core/task.hpp"
 #include "peglab/learners/learner.hpp"
+#include "peglab/plugin/study_entry.hpp"
 
 namespace peglab {
 
@@ -25,6 +26,7 @@ struct Catalog {
   Registry<TaskEntry> tasks{"task"};
   Registry<PolicyEntry> policies{"policy"};
   Registry<LearnerEntry> learners{"learner"};
+  Registry<StudyEntry> studies{"study"};
   /// In load order. Entries a plugin added have origin "plugin <path>".
   std::vector<PluginRecord> plugins;
 };

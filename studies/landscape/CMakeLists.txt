@@ -1,0 +1,2 @@
+peglab_study(landscape SOURCES src/landscape.cpp src/landscape_report.cpp
+             FIGURES landscape_figures.py)

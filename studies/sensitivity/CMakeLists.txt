@@ -1,0 +1,2 @@
+peglab_study(sensitivity SOURCES src/sensitivity.cpp
+             FIGURES sensitivity_figures.py DEPENDS peglab::study_learning)

@@ -1,0 +1,169 @@
+// report.md: a skeleton that collects the studies' parts. The header says what ran; each
+// study writes its part with its figures under it; the claims of every part are collected
+// into one section; the input files follow in an appendix.
+
+#include "peglab/study/report.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "peglab/core/errors.hpp"
+#include "peglab/stats/stats.hpp"
+#include "suite_spec.hpp"
+
+namespace peglab {
+
+ReportWriter::ReportWriter(std::string figures_dir) : figures_dir_(std::move(figures_dir)) {}
+
+void ReportWriter::line(const std::string& text) { body_ += text + "\n"; }
+void ReportWriter::text(const std::string& markdown) { body_ += markdown; }
+
+bool ReportWriter::drawn(const std::string& file) const {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::path(figures_dir_) / file, ec);
+}
+
+bool ReportWriter::exists(const std::string& relative) const {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::path(figures_dir_).parent_path() / relative, ec);
+}
+
+void ReportWriter::figure(const std::string& file, const std::string& caption) {
+  placed_.insert(file);
+  if (!drawn(file)) return;
+  line(fmt::format("![{}](figures/{})", caption, file));
+  line();
+  line("*" + caption + "*");
+  line();
+}
+
+void ReportWriter::claim(const std::string& bullet) { claims_.push_back(bullet); }
+void ReportWriter::claims_note(const std::string& text) { notes_.push_back(text); }
+void ReportWriter::after_claims(const std::string& markdown) { closing_ += markdown; }
+
+std::string median_iqr(const std::vector<double>& v) {
+  if (v.empty()) return "–";
+  return fmt::format("{:.0f} [{:.0f}, {:.0f}]", quantile(v, 0.5), quantile(v, 0.25),
+                     quantile(v, 0.75));
+}
+
+std::string markdown_table(const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows) {
+  std::string out = "|", rule = "|";
+  for (const std::string& h : header) {
+    out += " " + h + " |";
+    rule += "---|";
+  }
+  out += "\n" + rule + "\n";
+  for (const std::vector<std::string>& row : rows) {
+    out += "|";
+    for (const std::string& cell : row) out += " " + cell + " |";
+    out += "\n";
+  }
+  return out;
+}
+
+namespace suite_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string header(const SuiteSpec& spec, const FinishInputs& inputs) {
+  std::string r = "# peglab suite report\n\n";
+  if (!spec.description.empty()) r += spec.description + "\n";
+  r += "\n";
+  std::string seeds, backends;
+  for (std::uint64_t s : spec.context->seeds()) {
+    seeds += fmt::format("{}{}", seeds.empty() ? "" : ", ", s);
+  }
+  for (const std::string& b : spec.context->backends()) {
+    backends += (backends.empty() ? "" : ", ") + b;
+  }
+  r += fmt::format("- suite file: `{}`\n", spec.path);
+  r += fmt::format("- engines: {}; seeds: {}\n", backends, seeds);
+  if (spec.plugins.empty()) {
+    r += "- plugins: none (built-in tasks, policies, learners, engines and studies only)\n";
+  }
+  for (const PluginRecord& p : spec.plugins) {
+    r += fmt::format("- plugin: `{}`, SHA-256 `{}`\n", p.path, p.sha256);
+  }
+  r += fmt::format("- wall time of the last invocation: {:.0f} s with {}\n", inputs.wall_seconds,
+                   inputs.parallelism);
+  r += "- machine-readable results: `results.sqlite` (one transaction per finished unit); CSV "
+       "exports in `csv/`; how each figure is drawn: `figures.toml`\n\n";
+  return r;
+}
+
+// The suite file and each input file once, with what uses it
+std::string appendix(const SuiteSpec& spec) {
+  std::string r = "## Appendix: the input files\n\n";
+  r += fmt::format("The suite file `{}`:\n\n```toml\n{}", spec.path, spec.text);
+  if (!spec.text.empty() && spec.text.back() != '\n') r += "\n";
+  r += "```\n";
+  for (const StudyInput& f : spec.files) {
+    const std::string text = read_file(f.path);
+    r += fmt::format("\nThe file `{}`, used by {}:\n\n```toml\n{}", f.path, f.used_by, text);
+    if (!text.empty() && text.back() != '\n') r += "\n";
+    r += "```\n";
+  }
+  return r;
+}
+
+std::string claims_section(const std::vector<ReportWriter>& parts) {
+  std::string r = "## Claims, checked\n\n";
+  std::size_t count = 0;
+  for (const ReportWriter& w : parts) {
+    for (const std::string& note : w.claims_notes()) r += note + "\n\n";
+  }
+  for (const ReportWriter& w : parts) {
+    for (const std::string& c : w.claims()) r += c + "\n";
+    count += w.claims().size();
+  }
+  if (count == 0) {
+    r += "No study of this suite checks a claim (the seed report's are checked by its studies: "
+         "learning groups with FD, REINFORCE and PI², the landscape's arrows and the section-6 "
+         "studies).\n";
+  }
+  r += "\n";
+  for (const ReportWriter& w : parts) r += w.closing();
+  return r;
+}
+
+}  // namespace
+
+void write_report(const SuiteSpec& spec, const ResultStore& store, const std::string& out,
+                  const FinishInputs& inputs, const std::string& figures_note) {
+  const std::string figures_dir = (fs::path(out) / "figures").string();
+  std::string r = header(spec, inputs);
+  if (!figures_note.empty()) r += "Figures were not made: " + figures_note + "\n\n";
+  std::vector<ReportWriter> parts;
+  for (const auto& [name, study] : spec.context->studies()) {
+    ReportWriter& w = parts.emplace_back(figures_dir);
+    study->report(store, w);
+    // every figure that was drawn is shown: one the part did not place goes at its end
+    for (const FigureSpec& f : study->figures(store)) {
+      if (w.placed().count(f.file) == 0) w.figure(f.file, f.caption);
+    }
+    r += w.body();
+  }
+  r += claims_section(parts);
+  r += appendix(spec);
+  const std::string path = (fs::path(out) / "report.md").string();
+  std::ofstream file(path);
+  if (!file) throw RunError("cannot write '" + path + "'");
+  file << r;
+  if (!file) throw RunError("cannot write '" + path + "'");
+}
+
+}  // namespace suite_detail
+}  // namespace peglab
