@@ -27,12 +27,12 @@ Exploration exploration_for(SampleNeeds needs) {
   return Exploration::none;
 }
 
-class SampledDmp final : public SampledPolicy {
+// A built-in policy at one theta, and what a learner sees of its rollouts: `Sample` turns
+// the policy's trajectory into the learner's numbers (samples.hpp)
+template <class P, class Sample>
+class Sampled final : public SampledPolicy {
  public:
-  SampledDmp(const DmpConfig& config, const DmpCostSpec& cost, const Eigen::VectorXd& theta)
-      : policy_(config), cost_(cost) {
-    set_dmp_parameters(policy_, cost_.learned, theta);
-  }
+  Sampled(P policy, Sample sample) : policy_(std::move(policy)), sample_(std::move(sample)) {}
   void begin_episode(const EpisodeSpec& episode) override { policy_.begin_episode(episode); }
   Action act(int step, const State& s, RandomStream& rng, double* record) override {
     return policy_.act(step, s, rng, record);
@@ -40,14 +40,25 @@ class SampledDmp final : public SampledPolicy {
   int record_width() const override { return policy_.record_width(); }
   std::vector<std::string> record_fields() const override { return policy_.record_fields(); }
   RolloutSample sample(const Trajectory& rollout, const Task& task) const override {
-    return dmp_sample(policy_, rollout, task.episode().goal, cost_,
-                      declared_state_costs(task, rollout));
+    return sample_(policy_, rollout, task);
   }
 
  private:
-  DmpPolicy policy_;
-  DmpCostSpec cost_;
+  P policy_;
+  Sample sample_;
 };
+
+template <class P, class Sample>
+std::unique_ptr<SampledPolicy> sampled(P policy, Sample sample) {
+  return std::make_unique<Sampled<P, Sample>>(std::move(policy), std::move(sample));
+}
+
+DmpPolicy dmp_at(const DmpConfig& config, const std::vector<Dof>& dofs,
+                 const Eigen::VectorXd& theta) {
+  DmpPolicy policy(config);
+  set_dmp_parameters(policy, dofs, theta);
+  return policy;
+}
 
 class DmpLearnable final : public LearnablePolicy {
  public:
@@ -75,10 +86,13 @@ class DmpLearnable final : public LearnablePolicy {
   double control_cost() const override { return cost_.control_cost; }
   std::unique_ptr<SampledPolicy> make(const Eigen::VectorXd& theta,
                                       bool noise_free) const override {
-    if (!noise_free) return std::make_unique<SampledDmp>(config_, cost_, theta);
-    DmpConfig quiet = config_;
-    quiet.exploration = Exploration::none;
-    return std::make_unique<SampledDmp>(quiet, cost_, theta);
+    DmpConfig config = config_;
+    if (noise_free) config.exploration = Exploration::none;
+    return sampled(dmp_at(config, cost_.learned, theta),
+                   [cost = cost_](const DmpPolicy& p, const Trajectory& tr, const Task& task) {
+                     return dmp_sample(p, tr, task.episode().goal, cost,
+                                       declared_state_costs(task, tr));
+                   });
   }
 
  private:
@@ -86,27 +100,6 @@ class DmpLearnable final : public LearnablePolicy {
   DmpCostSpec cost_;
   Eigen::VectorXd initial_;
   std::vector<int> groups_;
-};
-
-class SampledLinear final : public SampledPolicy {
- public:
-  SampledLinear(const LinearGaussianConfig& config, const Eigen::VectorXd& theta)
-      : policy_(config) {
-    policy_.set_parameters(theta);
-  }
-  void begin_episode(const EpisodeSpec& episode) override { policy_.begin_episode(episode); }
-  Action act(int step, const State& s, RandomStream& rng, double* record) override {
-    return policy_.act(step, s, rng, record);
-  }
-  int record_width() const override { return policy_.record_width(); }
-  std::vector<std::string> record_fields() const override { return policy_.record_fields(); }
-  RolloutSample sample(const Trajectory& rollout, const Task& task) const override {
-    return linear_gaussian_sample(policy_, rollout, task.episode().goal,
-                                  declared_state_costs(task, rollout));
-  }
-
- private:
-  LinearGaussianPolicy policy_;
 };
 
 class LinearLearnable final : public LearnablePolicy {
@@ -123,10 +116,15 @@ class LinearLearnable final : public LearnablePolicy {
   }
   std::unique_ptr<SampledPolicy> make(const Eigen::VectorXd& theta,
                                       bool noise_free) const override {
-    if (!noise_free) return std::make_unique<SampledLinear>(config_, theta);
-    LinearGaussianConfig quiet = config_;
-    quiet.variance.setZero();
-    return std::make_unique<SampledLinear>(quiet, theta);
+    LinearGaussianConfig config = config_;
+    if (noise_free) config.variance.setZero();
+    LinearGaussianPolicy policy(config);
+    policy.set_parameters(theta);
+    return sampled(std::move(policy),
+                   [](const LinearGaussianPolicy& p, const Trajectory& tr, const Task& task) {
+                     return linear_gaussian_sample(p, tr, task.episode().goal,
+                                                   declared_state_costs(task, tr));
+                   });
   }
 
  private:

@@ -25,34 +25,21 @@ std::string run_key(const std::string& group, const std::string& backend,
 }
 
 TableSpec runs_table() {
-  TableSpec t{"learning_runs",
-              {{"key", ColumnType::text},
-               {"grp", ColumnType::text},
-               {"policy", ColumnType::text},
-               {"backend", ColumnType::text},
-               {"learner", ColumnType::text},
-               {"seed", ColumnType::integer}},
-              {"key"}};
+  TableSpec t{"learning_runs", learning_run_identity_columns(), {"key"}};
   for (Column& c : learning_outcome_columns()) t.columns.push_back(std::move(c));
   t.columns.push_back({"theta", ColumnType::text});
   return t;
 }
 
 TableSpec iterations_table() {
-  return {"learning_iterations",
-          {{"key", ColumnType::text},
-           {"grp", ColumnType::text},
-           {"policy", ColumnType::text},
-           {"backend", ColumnType::text},
-           {"learner", ColumnType::text},
-           {"seed", ColumnType::integer},
-           {"iteration", ColumnType::integer},
-           {"rollouts", ColumnType::integer},
-           {"batch_mean_cost", ColumnType::real},
-           {"noise_free_cost", ColumnType::real},
-           {"success", ColumnType::integer},
-           {"excluded", ColumnType::integer}},
-          {"key", "iteration"}};
+  TableSpec t{"learning_iterations", learning_run_identity_columns(), {"key", "iteration"}};
+  t.columns.insert(t.columns.end(), {{"iteration", ColumnType::integer},
+                                     {"rollouts", ColumnType::integer},
+                                     {"batch_mean_cost", ColumnType::real},
+                                     {"noise_free_cost", ColumnType::real},
+                                     {"success", ColumnType::integer},
+                                     {"excluded", ColumnType::integer}});
+  return t;
 }
 
 // A learning group's name is part of file names (fig5_<group>.png)
@@ -67,6 +54,22 @@ void check_group_name(const ExperimentFile& file, const std::string& name) {
 }
 
 }  // namespace
+
+NamedValues learning_run_identity(const std::string& key, const std::string& group,
+                                  const LearningProblem& problem) {
+  return {{"key", key},
+          {"grp", group},
+          {"policy", problem.policy_name},
+          {"backend", problem.backend_name},
+          {"learner", problem.learner_name},
+          {"seed", static_cast<long long>(problem.seed)}};
+}
+
+std::vector<Column> learning_run_identity_columns() {
+  return {{"key", ColumnType::text},    {"grp", ColumnType::text},
+          {"policy", ColumnType::text}, {"backend", ColumnType::text},
+          {"learner", ColumnType::text}, {"seed", ColumnType::integer}};
+}
 
 NamedValues learning_outcome(const LearningResult& r) {
   const IterationRecord& last = r.records.back();
@@ -256,12 +259,7 @@ Unit LearningStudy::learning_unit(const LearningGroup& g, const std::string& bac
   u.run = [problem = std::move(problem), key = u.key, group = g.name]() -> std::vector<StoreRows> {
     const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
     if (r.stopped) return {};
-    const NamedValues who = {{"key", key},
-                             {"grp", group},
-                             {"policy", problem.policy_name},
-                             {"backend", problem.backend_name},
-                             {"learner", problem.learner_name},
-                             {"seed", static_cast<long long>(problem.seed)}};
+    const NamedValues who = learning_run_identity(key, group, problem);
     StoreRows iterations("learning_iterations");
     for (const IterationRecord& rec : r.records) {
       NamedValues row = who;

@@ -64,16 +64,8 @@ SensitivityStudy::SensitivityStudy(const SuiteContext& context)
 }
 
 std::vector<TableSpec> SensitivityStudy::tables() const {
-  TableSpec t{"sensitivity",
-              {{"key", ColumnType::text},
-               {"grp", ColumnType::text},
-               {"policy", ColumnType::text},
-               {"backend", ColumnType::text},
-               {"learner", ColumnType::text},
-               {"seed", ColumnType::integer},
-               {"point", ColumnType::integer},
-               {"theta0", ColumnType::text}},
-              {"key"}};
+  TableSpec t{"sensitivity", learning_run_identity_columns(), {"key"}};
+  t.columns.insert(t.columns.end(), {{"point", ColumnType::integer}, {"theta0", ColumnType::text}});
   for (Column& c : learning_outcome_columns()) t.columns.push_back(std::move(c));
   return {t};
 }
@@ -94,14 +86,9 @@ Unit SensitivityStudy::sensitivity_unit(const LearningGroup& g, const std::strin
            index]() -> std::vector<StoreRows> {
     const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
     if (r.stopped) return {};
-    NamedValues row = {{"key", key},
-                       {"grp", group},
-                       {"policy", problem.policy_name},
-                       {"backend", problem.backend_name},
-                       {"learner", problem.learner_name},
-                       {"seed", static_cast<long long>(problem.seed)},
-                       {"point", static_cast<long long>(index)},
-                       {"theta0", join_theta(problem.initial)}};
+    NamedValues row = learning_run_identity(key, group, problem);
+    row.insert(row.end(), {{"point", static_cast<long long>(index)},
+                           {"theta0", join_theta(problem.initial)}});
     for (auto& v : learning_outcome(r)) row.push_back(std::move(v));
     StoreRows rows("sensitivity");
     rows.add(row);

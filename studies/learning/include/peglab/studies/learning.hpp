@@ -39,6 +39,12 @@ struct LearningGroup {
   LearningProblem base;  ///< as the experiment file says, before backend, learner, seed
 };
 
+/// Which run a row is of: key, grp, policy, backend, learner, seed (the first columns of
+/// learning_runs, learning_iterations and [sensitivity]'s table), and their declarations.
+NamedValues learning_run_identity(const std::string& key, const std::string& group,
+                                  const LearningProblem& problem);
+std::vector<Column> learning_run_identity_columns();
+
 /// What a learning run ended as: the columns every table of learning runs shares
 /// (learning_runs, and the reruns of [sensitivity] and [dimensions]).
 NamedValues learning_outcome(const LearningResult& result);
