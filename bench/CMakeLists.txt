@@ -7,7 +7,7 @@ add_executable(peglab-bench peglab_bench.cpp)
 target_link_libraries(peglab-bench PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::learners
   benchmark::benchmark TBB::tbb)
-foreach(engine BOX2D BULLET MUJOCO)
+foreach(engine BOX2D BULLET MUJOCO ODE DART)
   string(TOLOWER ${engine} name)
   if(PEGLAB_WITH_${engine})
     target_link_libraries(peglab-bench PRIVATE peglab::bench_raw_${name})

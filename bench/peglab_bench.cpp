@@ -56,6 +56,12 @@
 #if PEGLAB_HAVE_MUJOCO
 #include "peglab/bench/raw_mujoco.hpp"
 #endif
+#if PEGLAB_HAVE_ODE
+#include "peglab/bench/raw_ode.hpp"
+#endif
+#if PEGLAB_HAVE_DART
+#include "peglab/bench/raw_dart.hpp"
+#endif
 
 namespace {
 
@@ -376,6 +382,12 @@ void register_all() {
 #endif
 #if PEGLAB_HAVE_MUJOCO
   add_backend("mujoco", overhead<peglab::bench::RawPegMujoco>);
+#endif
+#if PEGLAB_HAVE_ODE
+  add_backend("ode", overhead<peglab::bench::RawPegOde>);
+#endif
+#if PEGLAB_HAVE_DART
+  add_backend("dart", overhead<peglab::bench::RawPegDart>);
 #endif
 
   using Make = std::unique_ptr<peglab::Learner> (*)();

@@ -27,3 +27,36 @@ if(PEGLAB_WITH_MUJOCO)
                         "packages libmujoco-dev and libqhull-dev, or configure with -DPEGLAB_WITH_MUJOCO=OFF")
   endif()
 endif()
+
+if(PEGLAB_WITH_ODE)
+  # ODE has no CMake config; its pkg-config file names the precision (precision=dDOUBLE):
+  # the adapter needs the double build (checked again at compile time)
+  find_package(PkgConfig QUIET)
+  if(PKG_CONFIG_FOUND)
+    pkg_check_modules(PEGLAB_ODE QUIET IMPORTED_TARGET ode>=0.16)
+  endif()
+  if(NOT PEGLAB_ODE_FOUND)
+    message(FATAL_ERROR "PEGLAB_WITH_ODE is ON but ODE 0.16 was not found (pkg-config ode): install "
+                        "the Debian packages libode-dev and pkg-config, or configure with "
+                        "-DPEGLAB_WITH_ODE=OFF")
+  endif()
+  pkg_get_variable(_peglab_ode_precision ode precision)
+  if(NOT _peglab_ode_precision STREQUAL "dDOUBLE")
+    message(FATAL_ERROR "PEGLAB_WITH_ODE is ON but the ODE found is built with "
+                        "'${_peglab_ode_precision}', not dDOUBLE: install Debian's libode-dev, or "
+                        "configure with -DPEGLAB_WITH_ODE=OFF")
+  endif()
+endif()
+
+if(PEGLAB_WITH_DART)
+  # DART's config gives the targets dart and dart-collision-ode (its ODE collision detector,
+  # one of the adapter's choices). dart-collision-bullet is not used: Debian builds it against
+  # the single-precision Bullet, which cannot share a process with the double-precision
+  # Bullet of the bullet backend (backends/dart/src/dart_world.cpp).
+  find_package(DART 6.12 CONFIG QUIET COMPONENTS collision-ode)
+  if(NOT DART_FOUND)
+    message(FATAL_ERROR "PEGLAB_WITH_DART is ON but DART 6.12 (with its ODE collision component) "
+                        "was not found: install the Debian packages libdart-dev and "
+                        "libdart-collision-ode-dev, or configure with -DPEGLAB_WITH_DART=OFF")
+  endif()
+endif()

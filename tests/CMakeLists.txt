@@ -25,7 +25,7 @@ target_link_libraries(peglab_conformance_tests PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion peglab::experiments
   doctest::doctest)
 peglab_configure_target(peglab_conformance_tests)
-foreach(engine BOX2D BULLET MUJOCO)
+foreach(engine BOX2D BULLET MUJOCO ODE DART)
   string(TOLOWER ${engine} name)
   if(PEGLAB_WITH_${engine})
     doctest_discover_tests(peglab_conformance_tests
@@ -38,7 +38,7 @@ endforeach()
 add_executable(peglab_backend_settings_tests backends/settings_test.cpp)
 target_link_libraries(peglab_backend_settings_tests PRIVATE
   peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest)
-foreach(engine BOX2D BULLET MUJOCO)
+foreach(engine BOX2D BULLET MUJOCO ODE DART)
   if(PEGLAB_WITH_${engine})
     target_compile_definitions(peglab_backend_settings_tests PRIVATE PEGLAB_HAVE_${engine}=1)
   endif()

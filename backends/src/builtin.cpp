@@ -9,6 +9,12 @@
 #if PEGLAB_HAVE_MUJOCO
 #include "peglab/backends/mujoco.hpp"
 #endif
+#if PEGLAB_HAVE_ODE
+#include "peglab/backends/ode.hpp"
+#endif
+#if PEGLAB_HAVE_DART
+#include "peglab/backends/dart.hpp"
+#endif
 
 namespace peglab {
 namespace {
@@ -43,6 +49,17 @@ void register_builtin_backends(Registry<BackendEntry>& registry) {
 #else
   registry.add(not_built("mujoco", "MuJoCo 2.2 with slide-x, slide-y, hinge-z joints",
                          "libmujoco-dev (and libqhull-dev)", "PEGLAB_WITH_MUJOCO"));
+#endif
+#if PEGLAB_HAVE_ODE
+  registry.add(ode_backend());
+#else
+  registry.add(not_built("ode", "ODE 0.16 with Plane2D joints", "libode-dev", "PEGLAB_WITH_ODE"));
+#endif
+#if PEGLAB_HAVE_DART
+  registry.add(dart_backend());
+#else
+  registry.add(
+      not_built("dart", "DART 6.12 with planar joints", "libdart-dev", "PEGLAB_WITH_DART"));
 #endif
 }
 

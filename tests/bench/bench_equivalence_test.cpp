@@ -25,6 +25,12 @@
 #if PEGLAB_HAVE_MUJOCO
 #include "peglab/bench/raw_mujoco.hpp"
 #endif
+#if PEGLAB_HAVE_ODE
+#include "peglab/bench/raw_ode.hpp"
+#endif
+#if PEGLAB_HAVE_DART
+#include "peglab/bench/raw_dart.hpp"
+#endif
 
 namespace {
 
@@ -78,5 +84,15 @@ TEST_CASE("raw loop and peglab rollout end in the same state: bullet") {
 #if PEGLAB_HAVE_MUJOCO
 TEST_CASE("raw loop and peglab rollout end in the same state: mujoco") {
   check_same_final_state<peglab::bench::RawPegMujoco>("mujoco");
+}
+#endif
+#if PEGLAB_HAVE_ODE
+TEST_CASE("raw loop and peglab rollout end in the same state: ode") {
+  check_same_final_state<peglab::bench::RawPegOde>("ode");
+}
+#endif
+#if PEGLAB_HAVE_DART
+TEST_CASE("raw loop and peglab rollout end in the same state: dart") {
+  check_same_final_state<peglab::bench::RawPegDart>("dart");
 }
 #endif
