@@ -340,3 +340,20 @@ TEST_CASE("no allocation in the rollout's per-step loop outside the engine's ste
 }
 TEST_CASE("no allocation in the rollout's per-step loop: mujoco") { check_whole_loop("mujoco"); }
 #endif
+#if PEGLAB_HAVE_ODE
+TEST_CASE("no allocation in the rollout's per-step loop outside the engine's step: ode") {
+  check_outside_step("ode");
+}
+TEST_CASE("no allocation in the rollout's per-step loop: ode") { check_whole_loop("ode"); }
+#endif
+#if PEGLAB_HAVE_DART
+TEST_CASE("no allocation in the rollout's per-step loop outside the engine's step: dart") {
+  check_outside_step("dart");
+}
+// DART allocates inside World::step by design (measured: 26 malloc calls a step without
+// contact, Eigen's dynamic matrices; with contacts a ContactConstraint per contact point and
+// the LCP's arrays, about 160 a step in the PD jam): expected to fail, outside the step it holds
+TEST_CASE("no allocation in the rollout's per-step loop: dart" * doctest::should_fail()) {
+  check_whole_loop("dart");
+}
+#endif

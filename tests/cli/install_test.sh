@@ -24,7 +24,7 @@ for f in bin/peglab lib/libpeglab_core.so lib/libpeglab_plugin.so lib/libpeglab_
   [ -e "$prefix/$f" ] || fail "the prefix lacks $f"
 done
 # no engine header in the public interface
-if grep -rlE '#include [<"](box2d/|btBullet|mujoco/)' "$prefix/include" >"$out/engine_headers"; then
+if grep -rlE '#include [<"](box2d/|btBullet|mujoco/|ode/|dart/)' "$prefix/include" >"$out/engine_headers"; then
   fail "engine headers included by installed headers: $(cat "$out/engine_headers")"
 fi
 # the installed peglab finds its libraries in the prefix, not in the build tree
