@@ -62,7 +62,13 @@
 //   the seed read back under one process-wide mutex, and reset() rewinds it. QuickStep
 //   worlds are then deterministic and reset exactly, but their steps never run in parallel.
 // - Threads. dInitODE2 is called once per process; every thread that steps a world calls
-//   dAllocateODEDataForThread first (and cleans up at its exit). ODE's error and debug
+//   dAllocateODEDataForThread first (and cleans up at its exit). A world steps through
+//   ODE's default threading implementation unless told otherwise, and that default is one
+//   process-wide object with no locking: two worlds stepping on two threads corrupt it
+//   (measured: `peglab learn --jobs 2` fails with ODE's "assertion false in WaitWakeup()
+//   [threading_fake_sync.h]" or crashes). Each world therefore gets its own self-threaded
+//   implementation (dThreadingAllocateSelfThreadedImplementation); the step itself still
+//   runs on the calling thread. ODE's error and debug
 //   handlers (process-wide; the defaults print and abort) are replaced, once, by ones that
 //   throw RunError, and its message handler by a silent one; a world an error interrupted
 //   is rebuilt by reset().
@@ -175,6 +181,9 @@ struct GroupDeleter {
 struct GeomDeleter {
   void operator()(dxGeom* g) const { dGeomDestroy(g); }
 };
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
 
 double z_half_thickness(const BoxShape& shape) { return shape.half_width + shape.half_height; }
 
@@ -223,6 +232,8 @@ class OdeWorld final : public World {
  public:
   explicit OdeWorld(const OdeSettings& settings) : settings_(settings) {
     ensure_ode();
+    threading_.reset(dThreadingAllocateSelfThreadedImplementation());
+    if (!threading_) throw RunError("ode: could not allocate a threading implementation");
     rebuild();
   }
 
@@ -324,8 +335,10 @@ class OdeWorld final : public World {
   std::vector<BodyDef> defs_;
   std::vector<Heading> headings_;
   std::vector<OdeBody> bodies_;  // per BodyId; destroyed before world_
+  // this world's own (single-threaded) step scheduler: ODE's default one is process-wide
+  std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxJointGroup, GroupDeleter> contact_group_;
-  std::unique_ptr<dxWorld, WorldDeleter> world_;
+  std::unique_ptr<dxWorld, WorldDeleter> world_;  // destroyed before threading_
   std::vector<dContactGeom> buffer_ = std::vector<dContactGeom>(kMaxContactsPerPair);
   std::vector<ContactRecord> records_;
   std::vector<dJointFeedback> feedback_;
@@ -347,6 +360,8 @@ void OdeWorld::rebuild() {
   world_.reset(dWorldCreate());
   contact_group_.reset(dJointGroupCreate(0));
   dxWorld* w = world_.get();
+  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()),
+                                       threading_.get());
   dWorldSetGravity(w, gravity_.x, gravity_.y, 0.0);
   dWorldSetERP(w, settings_.erp);
   dWorldSetCFM(w, settings_.cfm);

@@ -56,7 +56,10 @@ struct RawPegOde::Impl {
   Impl() {
     dInitODE2(0);
     dAllocateODEDataForThread(dAllocateMaskAll);
+    threading = dThreadingAllocateSelfThreadedImplementation();
     world = dWorldCreate();
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
+                                         threading);
     group = dJointGroupCreate(0);
     dWorldSetGravity(world, 0.0, 0.0, 0.0);
     dWorldSetERP(world, kErp);
@@ -99,6 +102,7 @@ struct RawPegOde::Impl {
     dGeomDestroy(peg_geom);
     dJointGroupDestroy(group);
     dWorldDestroy(world);
+    dThreadingFreeImplementation(threading);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -207,6 +211,7 @@ struct RawPegOde::Impl {
   }
 
   int substeps = 32;
+  dThreadingImplementationID threading = nullptr;
   dWorldID world = nullptr;
   dJointGroupID group = nullptr;
   std::array<dGeomID, 3> walls{};
