@@ -1,4 +1,5 @@
 find_package(doctest REQUIRED)
+find_package(Threads REQUIRED)
 include(doctest)
 
 # Unit tests of the engine-free parts.
@@ -37,7 +38,8 @@ endforeach()
 # The engine settings the refinement study chose, one case per setting (engine-specific).
 add_executable(peglab_backend_settings_tests backends/settings_test.cpp)
 target_link_libraries(peglab_backend_settings_tests PRIVATE
-  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest)
+  peglab::core peglab::backends peglab::policies peglab::task_peg_insertion doctest::doctest
+  Threads::Threads)
 foreach(engine BOX2D BULLET MUJOCO ODE DART)
   if(PEGLAB_WITH_${engine})
     target_compile_definitions(peglab_backend_settings_tests PRIVATE PEGLAB_HAVE_${engine}=1)
