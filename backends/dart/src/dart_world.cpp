@@ -52,8 +52,12 @@
 //   normal: from body_a to body_b (DART's points from object 2 to object 1). None before
 //   the first step or after reset().
 // - Solver (lcp_solver): Dantzig's pivoting boxed LCP with projected Gauss-Seidel as the
-//   fallback when it fails (DART's default), Dantzig alone, or PGS alone. No warm starting;
-//   no random numbers.
+//   fallback when it fails (DART's default), Dantzig alone, or PGS alone (30 sweeps, rows in
+//   their order). No warm starting; no random numbers. The fallback is needed: on the PD
+//   peg Dantzig returns NaN on 8% of the contact steps (692 of about 8,500 at 32 substeps,
+//   114 of 1,060 at 4, 5,672 of 67,800 at 256), and alone DART then sets those impulses to
+//   zero ("The solution of LCP includes NAN values"): the jam then ends 0.009 m/rad off,
+//   still moving at 0.02 m/s. PGS alone ends within 0.001 of the default, at rest.
 // - Threads. DART's frame tree has one process-wide root, Frame::World(), whose child sets
 //   every Skeleton's root body joins and leaves: building or destroying worlds on two threads
 //   at once races on them (the crashes users report). Every structural change (building,
@@ -114,10 +118,21 @@ struct ContactConstants {
   bool operator==(const ContactConstants&) const = default;
 };
 
+// The defaults, measured on the PD peg at the default step (32 substeps; it jams at the slot
+// mouth, at rest) and a 1 kg box hitting a wall at 2 m/s (settings_test.cpp):
+// - detector: DART's own ends the jam at (-1.23105, -7.09012, -0.47273), at rest; ODE's (the
+//   same box-box algorithm) within 2e-4 of it, at rest; FCL's primitives within 4e-4 but still
+//   creeping at 9e-4 m/s (and it prints a warning for every world); FCL's meshes (DART's own
+//   default) 0.025 off and still moving at 0.09 m/s. Box2D ends at (-1.22786, -7.08998,
+//   -0.47456).
+// - erp 0.2 with the push-out capped at 0.1 m/s, as the ode adapter: a 2 m/s impact rebounds
+//   at exactly the cap (uncapped: 0.15, 0.29, 0.34 m/s at dt 10, 5, 0.625 ms; Box2D and Bullet
+//   0, MuJoCo 0.19-0.30); the PD jam, the edge case and the forcing end within 1e-3 of these
+//   values with DART's own 0.01 and 1e-3 m/s, which take 7 s to remove the 7 mm overlap of
+//   that impact at dt 10 ms. cfm and the allowance are DART's.
 struct DartSettings {
   Detector detector = Detector::dart;
   Lcp lcp = Lcp::dantzig_pgs;
-  // chosen by measurement: see dart_backend()
   ContactConstants constants{0.2, 0.1, 1e-5, 0.0};
 };
 
@@ -574,8 +589,9 @@ BackendEntry dart_backend() {
                     "0 DART's own (brute force, dBoxBox-like box-box), 1 FCL with analytic "
                     "primitives, 2 FCL with boxes as meshes (DART's default), 3 ODE's"),
       integer_param("lcp_solver", static_cast<int>(d.lcp), 0, 2,
-                    "0 Dantzig with PGS when it fails (DART's default), 1 Dantzig alone, "
-                    "2 PGS alone"),
+                    "0 Dantzig with PGS when it fails (DART's default; Dantzig fails on 8% of "
+                    "the peg's contact steps), 1 Dantzig alone (failed steps lose their "
+                    "impulses), 2 PGS alone"),
       real_param("erp", d.constants.erp, 0.0, 1.0,
                  "fraction of a contact's penetration removed per step [1] (DART's 0.01); "
                  "process-wide"),

@@ -116,12 +116,26 @@ const Capabilities kOdeCapabilities{
         "(dContactApprox1), Baumgarte push-out capped by max_correcting_vel",
 };
 
+// The defaults, measured on the PD peg at the default step (32 substeps; it jams at the slot
+// mouth) and on a 1 kg box hitting a wall at 2 m/s (tests/backends/settings_test.cpp):
+// - max_correcting_vel 0.1 m/s: uncapped, the push-out of the impact's overlap rebounds the
+//   box at 0.15, 0.29 and 0.34 m/s at dt 10, 5 and 0.625 ms (7-17% of the impact speed; Box2D
+//   and Bullet 0, MuJoCo 0.19-0.30); capped, at the cap. The peg's PD jam, the edge case
+//   (0.1151, -0.1921) and the points (0.3, -0.06) and (-0.8, -1.6) end the same to 4 digits
+//   at 32 and 256 substeps with 1e6, 0.1, 0.01 or 0.001; resting contacts stay within 1e-11 m.
+//   0.1 bounds the bounce at 5% of a 2 m/s impact and still removes a 4 mm overlap (the
+//   deepest at the default step) within 0.04 s.
+// - dWorldStep: QuickStep (20 sweeps) ends the jam 0.0015 m/rad from it and not at rest
+//   (4e-6 m/s); dWorldStep's jam is within 0.002 of MuJoCo's and 0.0033 of Box2D's final pose.
+// - coulomb_friction: with ODE's constant limit the jam ends 0.15 off (a 0.3 N limit on a
+//   1/16 kg peg).
+// - drift_correction: without it the jam's final state changes by 1e-14 (the tilt stays at
+//   rounding level on this scene); kept on because nothing else bounds that drift.
 struct OdeSettings {
   bool quickstep = false;
   int quickstep_iterations = 20;  // ODE's default
   double erp = 0.2;               // ODE's default
   double cfm = 1e-10;             // ODE's default in double precision
-  // chosen by measurement: see ode_backend()
   double max_correcting_vel = 0.1;
   double surface_layer = 0.0;
   int contacts_per_pair = 4;
