@@ -56,8 +56,8 @@
 //   their order). No warm starting; no random numbers. The fallback is needed: on the PD
 //   peg Dantzig returns NaN on 8% of the contact steps (692 of about 8,500 at 32 substeps,
 //   114 of 1,060 at 4, 5,672 of 67,800 at 256), and alone DART then sets those impulses to
-//   zero ("The solution of LCP includes NAN values"): the jam then ends 0.009 m/rad off,
-//   still moving at 0.02 m/s. PGS alone ends within 0.001 of the default, at rest.
+//   zero ("The solution of LCP includes NAN values"): the jam then ends 0.008 m/rad off,
+//   still moving at 0.02 m/s. PGS alone ends 0.0011 from the default, at rest.
 // - Threads. DART's frame tree has one process-wide root, Frame::World(), whose child sets
 //   every Skeleton's root body joins and leaves: building or destroying worlds on two threads
 //   at once races on them (the crashes users report). Every structural change (building,
@@ -127,9 +127,9 @@ struct ContactConstants {
 //   -0.47456).
 // - erp 0.2 with the push-out capped at 0.1 m/s, as the ode adapter: a 2 m/s impact rebounds
 //   at exactly the cap (uncapped: 0.15, 0.29, 0.34 m/s at dt 10, 5, 0.625 ms; Box2D and Bullet
-//   0, MuJoCo 0.19-0.30); the PD jam, the edge case and the forcing end within 1e-3 of these
-//   values with DART's own 0.01 and 1e-3 m/s, which take 7 s to remove the 7 mm overlap of
-//   that impact at dt 10 ms. cfm and the allowance are DART's.
+//   0, MuJoCo 0.19-0.30); with DART's own 0.01 and 1e-3 m/s the PD jam ends within 6e-4,
+//   the edge case within 0.0021 and the forcing the same to 4 digits, which take 7 s to remove the
+//   7 mm overlap of that impact at dt 10 ms. cfm and the allowance are DART's.
 struct DartSettings {
   Detector detector = Detector::dart;
   Lcp lcp = Lcp::dantzig_pgs;

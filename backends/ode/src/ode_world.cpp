@@ -126,7 +126,7 @@ const Capabilities kOdeCapabilities{
 //   0.1 bounds the bounce at 5% of a 2 m/s impact and still removes a 4 mm overlap (the
 //   deepest at the default step) within 0.04 s.
 // - dWorldStep: QuickStep (20 sweeps) ends the jam 0.0015 m/rad from it and not at rest
-//   (4e-6 m/s); dWorldStep's jam is within 0.002 of MuJoCo's and 0.0033 of Box2D's final pose.
+//   (4e-6 m/s); dWorldStep's jam is within 0.001 of MuJoCo's and 0.0034 of Box2D's final pose.
 // - coulomb_friction: with ODE's constant limit the jam ends 0.15 off (a 0.3 N limit on a
 //   1/16 kg peg).
 // - drift_correction: without it the jam's final state changes by 1e-14 (the tilt stays at
