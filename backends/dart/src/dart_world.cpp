@@ -127,9 +127,9 @@ struct ContactConstants {
 //   -0.47456).
 // - erp 0.2 with the push-out capped at 0.1 m/s, as the ode adapter: a 2 m/s impact rebounds
 //   at exactly the cap (uncapped: 0.15, 0.29, 0.34 m/s at dt 10, 5, 0.625 ms; Box2D and Bullet
-//   0, MuJoCo 0.19-0.30); with DART's own 0.01 and 1e-3 m/s the PD jam ends within 6e-4,
-//   the edge case within 0.0021 and the forcing the same to 4 digits, which take 7 s to remove the
-//   7 mm overlap of that impact at dt 10 ms. cfm and the allowance are DART's.
+//   0, MuJoCo 0.19-0.30). DART's own 0.01 and 1e-3 m/s change the PD jam by 6e-4, the edge
+//   case by 0.0021 and the forcing not in 4 digits, but take 7 s to remove the 7 mm overlap
+//   of that impact at dt 10 ms. cfm and the allowance are DART's.
 struct DartSettings {
   Detector detector = Detector::dart;
   Lcp lcp = Lcp::dantzig_pgs;
