@@ -166,8 +166,11 @@ struct OdeThreadData {
   OdeThreadData& operator=(const OdeThreadData&) = delete;
 };
 
-/// Initialises ODE once per process and this thread's data once per thread.
+/// Initialises ODE once per process and this thread's data once per thread (called on every
+/// step, so the common case is one thread-local flag).
 void ensure_ode() {
+  thread_local bool ready = false;
+  if (ready) return;
   static std::once_flag once;
   std::call_once(once, [] {
     if (dInitODE2(0) == 0) throw RunError("ode: dInitODE2 failed");
@@ -176,6 +179,7 @@ void ensure_ode() {
     dSetMessageHandler(ignore_ode_message);
   });
   thread_local OdeThreadData data;
+  ready = true;
 }
 
 /// Serialises QuickStep calls, which read and advance ODE's one random seed.
@@ -232,6 +236,15 @@ struct OdeBody {
   dBodyID body = nullptr;
 };
 
+/// Two bodies that may touch (a dynamic; b fixed, or dynamic and added after a) and the
+/// surface they meet with.
+struct BodyPair {
+  std::size_t a = 0;
+  std::size_t b = 0;
+  double mu = 0.0;      ///< combined_friction(f_a, f_b)
+  double bounce = 0.0;  ///< sqrt(r_a r_b)
+};
+
 /// One planar contact point of the last step (twins merged), with its joint's feedback.
 struct ContactRecord {
   BodyId a{};
@@ -239,6 +252,7 @@ struct ContactRecord {
   Vec2 point{};
   Vec2 ode_normal{};  ///< ODE's normal: from geom b to geom a
   double depth = 0.0;
+  std::size_t pair = 0;      ///< index into OdeWorld::pairs_
   std::size_t feedback = 0;  ///< index into OdeWorld::feedback_
 };
 
@@ -262,6 +276,7 @@ class OdeWorld final : public World {
     defs_.push_back(def);
     headings_.emplace_back();
     create(defs_.size() - 1);
+    update_pairs();
     return BodyId{static_cast<std::uint32_t>(defs_.size() - 1)};
   }
 
@@ -327,8 +342,9 @@ class OdeWorld final : public World {
   void destroy();
   void create(std::size_t i);
   void place(std::size_t i);
+  void update_pairs();
   void collide();
-  void add_pair_contacts(std::size_t a, std::size_t b);
+  void add_pair_contacts(std::size_t pair);
   void run_solver(double dt);
   void after_step();
   void update_heading(std::size_t i, const dReal* q);
@@ -349,6 +365,7 @@ class OdeWorld final : public World {
   std::vector<BodyDef> defs_;
   std::vector<Heading> headings_;
   std::vector<OdeBody> bodies_;  // per BodyId; destroyed before world_
+  std::vector<BodyPair> pairs_;  // every pair that may touch, in collision order
   // this world's own (single-threaded) step scheduler: ODE's default one is process-wide
   std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxJointGroup, GroupDeleter> contact_group_;
@@ -476,33 +493,41 @@ void OdeWorld::step(double dt) {
   after_step();
 }
 
-/// Finds the contacts at the current poses and makes one contact joint per planar point.
-void OdeWorld::collide() {
-  dJointGroupEmpty(contact_group_.get());
-  records_.clear();
+/// Lists the pairs that may touch: each dynamic body (in the order added) with every fixed
+/// body and every later dynamic one, in body order.
+void OdeWorld::update_pairs() {
+  pairs_.clear();
   for (std::size_t a = 0; a < defs_.size(); ++a) {
     if (defs_[a].type != BodyType::dynamic) continue;
     for (std::size_t b = 0; b < defs_.size(); ++b) {
       const bool other_fixed = defs_[b].type == BodyType::fixed;
       if (b == a || (!other_fixed && b < a)) continue;  // each dynamic pair once
-      add_pair_contacts(a, b);
+      const BodyDef& da = defs_[a];
+      const BodyDef& db = defs_[b];
+      pairs_.push_back(BodyPair{a, b, combined_friction(da.friction, db.friction),
+                                std::sqrt(da.restitution * db.restitution)});
     }
   }
+}
+
+/// Finds the contacts at the current poses and makes one contact joint per planar point.
+void OdeWorld::collide() {
+  dJointGroupEmpty(contact_group_.get());
+  records_.clear();
+  for (std::size_t p = 0; p < pairs_.size(); ++p) add_pair_contacts(p);
   // every record's feedback slot exists before any joint points into the vector
   if (feedback_.size() < records_.size()) feedback_.resize(records_.size());
   for (std::size_t k = 0; k < records_.size(); ++k) {
     const ContactRecord& r = records_[k];
-    const BodyDef& da = defs_[r.a.index];
-    const BodyDef& db = defs_[r.b.index];
+    const BodyPair& pair = pairs_[r.pair];
     dContact c{};
     c.surface.mode = dContactFDir1 | dContactMu2;
     if (settings_.coulomb_friction) c.surface.mode |= dContactApprox1;
-    c.surface.mu = combined_friction(da.friction, db.friction);
+    c.surface.mu = pair.mu;
     c.surface.mu2 = 0.0;  // no friction along z
-    const double bounce = std::sqrt(da.restitution * db.restitution);
-    if (bounce > 0.0) {
+    if (pair.bounce > 0.0) {
       c.surface.mode |= dContactBounce;
-      c.surface.bounce = bounce;
+      c.surface.bounce = pair.bounce;
       c.surface.bounce_vel = settings_.bounce_velocity;
     }
     c.geom.pos[0] = r.point.x;
@@ -512,20 +537,21 @@ void OdeWorld::collide() {
     c.geom.normal[1] = r.ode_normal.y;
     c.geom.normal[2] = 0.0;
     c.geom.depth = r.depth;
-    c.geom.g1 = bodies_[r.a.index].geom.get();
-    c.geom.g2 = bodies_[r.b.index].geom.get();
+    c.geom.g1 = bodies_[pair.a].geom.get();
+    c.geom.g2 = bodies_[pair.b].geom.get();
     c.fdir1[0] = -r.ode_normal.y;  // the in-plane tangent
     c.fdir1[1] = r.ode_normal.x;
     c.fdir1[2] = 0.0;
     dJointID j = dJointCreateContact(world_.get(), contact_group_.get(), &c);
-    dJointAttach(j, bodies_[r.a.index].body, bodies_[r.b.index].body);
+    dJointAttach(j, bodies_[pair.a].body, bodies_[pair.b].body);
     dJointSetFeedback(j, &feedback_[k]);
     records_[k].feedback = k;
   }
 }
 
-/// Appends the planar contact points between body a (dynamic) and body b, twins merged.
-void OdeWorld::add_pair_contacts(std::size_t a, std::size_t b) {
+/// Appends the planar contact points of pairs_[pair], twins merged.
+void OdeWorld::add_pair_contacts(std::size_t pair) {
+  const std::size_t a = pairs_[pair].a, b = pairs_[pair].b;
   const int limit = std::min(settings_.contacts_per_pair, kMaxContactsPerPair);
   const int n = dCollide(bodies_[a].geom.get(), bodies_[b].geom.get(), limit, buffer_.data(),
                          sizeof(dContactGeom));
@@ -551,6 +577,7 @@ void OdeWorld::add_pair_contacts(std::size_t a, std::size_t b) {
     r.point = p;
     r.ode_normal = Vec2{g.normal[0] / len, g.normal[1] / len};
     r.depth = std::max(0.0, static_cast<double>(g.depth));
+    r.pair = pair;
     records_.push_back(r);
   }
 }
