@@ -22,3 +22,5 @@ fi
 "$here/scripts/build.sh" -DPEGLAB_WERROR=ON
 ctest --test-dir "${BUILD_DIR:-$here/build}" --output-on-failure -j 2
 "$here/scripts/check-format.sh"
+# no function longer than 80 lines outside the declarative tables it lists
+"$here/scripts/function_sizes.py" --max 80

@@ -10,7 +10,7 @@ packages=(
   libbenchmark-dev python3-matplotlib python3-cmaes sqlite3
   libssl-dev pybind11-dev python3-dev python3-numpy python3-pytest chromium
   openmpi-bin libopenmpi-dev
-  clang-format
+  clang-format universal-ctags
 )
 
 missing=()

@@ -48,105 +48,120 @@ std::string rollout_problem(const Trajectory& tr, const EpisodeSpec& ep) {
   return "";
 }
 
-}  // namespace
-
-int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
-  EpisodeSetup setup =
-      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
-                            args.policy, args.backends, args.sets, "check on");
-  const TaskEntry& task_entry = *setup.task;
-  const PolicyEntry& policy_entry = *setup.policy;
-  const std::vector<const BackendEntry*>& backends = setup.backends;
-  RunParams& params = setup.params;
-
-  fmt::print("check-task {} (origin: {}) with policy {}, seed {}\n", task_entry.name,
-             catalog.tasks.origin(task_entry.name), policy_entry.name, args.seed);
+// One check's line: ok, or FAIL with the problem (counted)
+struct Checks {
   int failures = 0;
-  auto report = [&](const std::string& what, const std::string& problem) {
+  void report(const std::string& what, const std::string& problem) {
     if (problem.empty()) {
       fmt::print("  ok    {}\n", what);
     } else {
       fmt::print("  FAIL  {}: {}\n", what, problem);
       ++failures;
     }
-  };
-
-  std::unique_ptr<Task> task;
-  try {
-    task = task_entry.make(params.task);
-    if (!task) throw RunError("make() returned no task");
-  } catch (const std::exception& e) {
-    report("make the task from its parameters", e.what());
-    return 1;
   }
-  const EpisodeSpec& ep = task->episode();
+};
+
+// The scene once: a dynamic actuated body, unique names, the tracked bodies, the start
+bool check_scene(const Task& task, Checks& checks) {
+  const EpisodeSpec& ep = task.episode();
   SceneRecorder scene;
   try {
-    const BodyId actuated = task->build(scene);
-    const std::vector<BodyId> recorded = check_task_scene(*task, scene.bodies, actuated);
+    const BodyId actuated = task.build(scene);
+    const std::vector<BodyId> recorded = check_task_scene(task, scene.bodies, actuated);
     std::string tracked;
     for (std::size_t i = 1; i < recorded.size(); ++i) {
       tracked += (i > 1 ? ", '" : ", tracked '") + scene.bodies[recorded[i].index].name + "'";
     }
-    report(fmt::format("scene: {} body(ies), actuated '{}'{}, {} control steps of {} s x {} "
-                       "substeps",
-                       scene.bodies.size(), scene.bodies[actuated.index].name, tracked, ep.horizon,
-                       ep.control_period, ep.substeps),
-           "");
+    checks.report(fmt::format("scene: {} body(ies), actuated '{}'{}, {} control steps of {} s x "
+                              "{} substeps",
+                              scene.bodies.size(), scene.bodies[actuated.index].name, tracked,
+                              ep.horizon, ep.control_period, ep.substeps),
+                  "");
+    return true;
   } catch (const std::exception& e) {
-    report("scene", e.what());
+    checks.report("scene", e.what());
+    return false;
+  }
+}
+
+// The first rollout's checks: to the horizon, finite, a sound cost
+void check_rollout(const Task& task, const std::string& backend, const Trajectory& first,
+                   Checks& checks) {
+  const EpisodeSpec& ep = task.episode();
+  const std::string problem = rollout_problem(first, ep);
+  const State& end = first.final_state();
+  int max_contacts = 0;
+  for (int t = 0; t < first.steps; ++t) {
+    max_contacts = std::max(max_contacts, first.contacts[static_cast<std::size_t>(t)].count);
+  }
+  checks.report(
+      fmt::format("{}: a rollout to the horizon, finite (moved {:.3g} m, at most {} "
+                  "contacts, success {})",
+                  backend, std::hypot(end[0] - ep.initial_state[0], end[1] - ep.initial_state[1]),
+                  max_contacts, problem.empty() && task.success(first)),
+      problem);
+  if (!problem.empty()) return;
+  try {  // the cost a learner would see: declared terms must be sound
+    const double cost = reported_cost(task, first);
+    checks.report(fmt::format("{}: cost {:.6g} ({})", backend, cost,
+                              task.state_cost(first, 0) ? "the task's declared state cost"
+                                                        : "the seed's eq. 2-3"),
+                  "");
+  } catch (const std::exception& e) {
+    checks.report(backend + ": the task's state cost", e.what());
+  }
+}
+
+// On one engine: the rollout, a rerun after reset and one on a fresh world, bit-identical
+void check_backend(const Task& task, const BackendEntry& b, const EpisodeSetup& setup,
+                   std::uint64_t seed, Checks& checks) {
+  const ParamSet& settings = setup.params.backend(b.name);
+  try {
+    auto run_once = [&](RolloutRunner& runner, Trajectory& tr) {
+      const std::unique_ptr<Policy> policy = setup.policy->make(setup.params.policy);
+      RandomStream rng(StreamKey{seed, 0, 0, 0});
+      runner.run(*policy, rng, tr);
+    };
+    RolloutRunner runner(b.create(settings), task);
+    Trajectory first, again, fresh;
+    run_once(runner, first);
+    check_rollout(task, b.name, first, checks);
+    run_once(runner, again);
+    checks.report(
+        b.name + ": rerun on the same world (after reset) bit-identical",
+        identical(first, again) ? "" : "the rerun differs: reset() does not restore the start");
+    RolloutRunner other(b.create(settings), task);
+    run_once(other, fresh);
+    checks.report(b.name + ": rerun on a fresh world bit-identical",
+                  identical(first, fresh) ? "" : "a fresh world gives another trajectory");
+  } catch (const std::exception& e) {
+    checks.report(b.name, e.what());
+  }
+}
+
+}  // namespace
+
+int run_check_task(const Catalog& catalog, const CheckTaskArgs& args) {
+  const EpisodeSetup setup =
+      resolve_episode_setup(catalog.tasks, catalog.policies, catalog.backends, args.task,
+                            args.policy, args.backends, args.sets, "check on");
+  fmt::print("check-task {} (origin: {}) with policy {}, seed {}\n", setup.task->name,
+             catalog.tasks.origin(setup.task->name), setup.policy->name, args.seed);
+  Checks checks;
+  std::unique_ptr<Task> task;
+  try {
+    task = setup.task->make(setup.params.task);
+    if (!task) throw RunError("make() returned no task");
+  } catch (const std::exception& e) {
+    checks.report("make the task from its parameters", e.what());
     return 1;
   }
-
-  for (const BackendEntry* b : backends) {
-    const ParamSet& settings = params.backend(b->name);
-    try {
-      auto run_once = [&](RolloutRunner& runner, Trajectory& tr) {
-        const std::unique_ptr<Policy> policy = policy_entry.make(params.policy);
-        RandomStream rng(StreamKey{args.seed, 0, 0, 0});
-        runner.run(*policy, rng, tr);
-      };
-      RolloutRunner runner(b->create(settings), *task);
-      Trajectory first, again, fresh;
-      run_once(runner, first);
-      std::string problem = rollout_problem(first, ep);
-      const State& end = first.final_state();
-      int max_contacts = 0;
-      for (int t = 0; t < first.steps; ++t) {
-        max_contacts = std::max(max_contacts, first.contacts[static_cast<std::size_t>(t)].count);
-      }
-      report(fmt::format("{}: a rollout to the horizon, finite (moved {:.3g} m, at most {} "
-                         "contacts, success {})",
-                         b->name,
-                         std::hypot(end[0] - ep.initial_state[0], end[1] - ep.initial_state[1]),
-                         max_contacts, problem.empty() && task->success(first)),
-             problem);
-      if (problem.empty()) {  // the cost a learner would see: declared terms must be sound
-        try {
-          const double cost = reported_cost(*task, first);
-          report(fmt::format("{}: cost {:.6g} ({})", b->name, cost,
-                             task->state_cost(first, 0) ? "the task's declared state cost"
-                                                        : "the seed's eq. 2-3"),
-                 "");
-        } catch (const std::exception& e) {
-          report(b->name + ": the task's state cost", e.what());
-        }
-      }
-      run_once(runner, again);
-      report(
-          b->name + ": rerun on the same world (after reset) bit-identical",
-          identical(first, again) ? "" : "the rerun differs: reset() does not restore the start");
-      RolloutRunner other(b->create(settings), *task);
-      run_once(other, fresh);
-      report(b->name + ": rerun on a fresh world bit-identical",
-             identical(first, fresh) ? "" : "a fresh world gives another trajectory");
-    } catch (const std::exception& e) {
-      report(b->name, e.what());
-    }
-  }
-  fmt::print("{}\n", failures == 0 ? "check-task: ok"
-                                   : fmt::format("check-task: {} check(s) failed", failures));
-  return failures == 0 ? 0 : 1;
+  if (!check_scene(*task, checks)) return 1;
+  for (const BackendEntry* b : setup.backends) check_backend(*task, *b, setup, args.seed, checks);
+  fmt::print("{}\n", checks.failures == 0
+                         ? "check-task: ok"
+                         : fmt::format("check-task: {} check(s) failed", checks.failures));
+  return checks.failures == 0 ? 0 : 1;
 }
 
 CommandSpec check_task_command() {

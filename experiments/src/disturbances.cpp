@@ -14,16 +14,11 @@
 
 namespace peglab {
 
-std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
-                                                     const std::string& t,
-                                                     const std::vector<std::string>& other_keys,
-                                                     const std::string& default_kind) {
-  if (!file.has_table(t)) return std::nullopt;
-  file.require_leaf(t);
-  std::vector<std::string> keys = {"kind",   "magnitudes", "duration", "direction", "timing",
-                                   "window", "count",      "samples",  "seed"};
-  keys.insert(keys.end(), other_keys.begin(), other_keys.end());
-  file.require_keys_in(t, keys);
+namespace {
+
+// kind: impulse, force or noise (noise takes no timing keys)
+DisturbanceKind read_kind(const ExperimentFile& file, const std::string& t,
+                          const std::string& default_kind) {
   DisturbanceSpec spec;
   const std::string kind = file.string(t, "kind").value_or(default_kind);
   if (kind != "impulse" && kind != "force" && kind != "noise") {
@@ -45,6 +40,11 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
       }
     }
   }
+  return spec.kind;
+}
+
+// magnitudes: finite, >= 0, increasing
+std::vector<double> read_magnitudes(const ExperimentFile& file, const std::string& t) {
   const auto magnitudes = file.reals(t, "magnitudes");
   if (!magnitudes) throw InputError(file.where(t, "") + "[" + t + "] needs 'magnitudes'");
   for (std::size_t i = 0; i < magnitudes->size(); ++i) {
@@ -54,7 +54,11 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
                        "magnitudes must be finite, >= 0 and increasing");
     }
   }
-  spec.magnitudes = *magnitudes;
+  return *magnitudes;
+}
+
+// duration, direction, timing, window, count, samples and seed
+void read_draws(const ExperimentFile& file, const std::string& t, DisturbanceSpec& spec) {
   if (const auto d = file.reals(t, "duration")) {
     if (d->size() != 1 || !((*d)[0] > 0.0) || !((*d)[0] <= 1e3)) {
       throw InputError(file.where(t, "duration") + "duration is one number in (0, 1000] s");
@@ -93,6 +97,24 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
   spec.count = static_cast<int>(count);
   spec.samples = static_cast<int>(samples);
   spec.seed = static_cast<std::uint64_t>(seed);
+}
+
+}  // namespace
+
+std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
+                                                     const std::string& t,
+                                                     const std::vector<std::string>& other_keys,
+                                                     const std::string& default_kind) {
+  if (!file.has_table(t)) return std::nullopt;
+  file.require_leaf(t);
+  std::vector<std::string> keys = {"kind",   "magnitudes", "duration", "direction", "timing",
+                                   "window", "count",      "samples",  "seed"};
+  keys.insert(keys.end(), other_keys.begin(), other_keys.end());
+  file.require_keys_in(t, keys);
+  DisturbanceSpec spec;
+  spec.kind = read_kind(file, t, default_kind);
+  spec.magnitudes = read_magnitudes(file, t);
+  read_draws(file, t, spec);
   return spec;
 }
 

@@ -232,23 +232,20 @@ void validate_refinement(const RefinementSettings& s) {
   }
 }
 
-RefinementStudy run_refinement(const std::vector<std::string>& backends,
-                               const RefinementSettings& settings, const EpisodeRunner& run,
-                               double control_period, double clearance) {
-  validate_refinement(settings);
-  const std::vector<int>& ladder = settings.substeps;
-  if (backends.empty()) throw InputError("refinement needs at least one backend");
-  const std::size_t engines = backends.size(), rungs = ladder.size();
-  const std::size_t per_rung = 1 + static_cast<std::size_t>(std::max(0, settings.samples));
-  const std::size_t total = engines * rungs * per_rung;
-  std::vector<Kept> kept(total);
-  std::vector<StudyEpisode> keep_trajectory(engines * rungs);
+namespace {
 
+// Every episode of the study (engine x rung x sample), in parallel; each result in its slot
+std::vector<Kept> run_episodes(const std::vector<std::string>& backends,
+                               const RefinementSettings& settings, const EpisodeRunner& run) {
+  const std::vector<int>& ladder = settings.substeps;
+  const std::size_t rungs = ladder.size();
+  const std::size_t per_rung = 1 + static_cast<std::size_t>(std::max(0, settings.samples));
+  std::vector<Kept> kept(backends.size() * rungs * per_rung);
   tbb::task_arena arena(std::max(1, settings.jobs));
   std::exception_ptr failure;
   std::mutex failure_mutex;
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, total, [&](std::size_t job) {
+    tbb::parallel_for(std::size_t{0}, kept.size(), [&](std::size_t job) {
       const std::size_t sample = job % per_rung;
       const std::size_t rung = (job / per_rung) % rungs;
       const std::size_t engine = job / (per_rung * rungs);
@@ -268,13 +265,50 @@ RefinementStudy run_refinement(const std::vector<std::string>& backends,
   });
   tsan_acquire(&kept);  // the join above, made visible to ThreadSanitizer
   if (failure) std::rethrow_exception(failure);
+  return kept;
+}
 
+// Per rung, the distance between every pair of engines and whether their outcomes agree
+void compare_engines(RefinementStudy& study, const std::vector<std::vector<Kept>>& main_runs) {
+  const std::size_t engines = main_runs.size();
+  for (std::size_t a = 0; a < engines; ++a) {
+    for (std::size_t c = a + 1; c < engines; ++c) {
+      study.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
+    }
+  }
+  for (std::size_t k = 0; k < study.settings.substeps.size(); ++k) {
+    std::vector<double> row;
+    double largest = 0.0;
+    bool agree = true;
+    for (const auto& [a, c] : study.pairs) {
+      const auto ai = static_cast<std::size_t>(a), ci = static_cast<std::size_t>(c);
+      row.push_back(trajectory_distance(main_runs[ai][k].trajectory, main_runs[ci][k].trajectory));
+      largest = std::max(largest, row.back());
+      agree = agree && main_runs[ai][k].outcome == main_runs[ci][k].outcome;
+    }
+    study.pair_distance.push_back(std::move(row));
+    study.cross_engine.push_back(largest);
+    study.outcomes_agree.push_back(agree);
+  }
+}
+
+}  // namespace
+
+RefinementStudy run_refinement(const std::vector<std::string>& backends,
+                               const RefinementSettings& settings, const EpisodeRunner& run,
+                               double control_period, double clearance) {
+  validate_refinement(settings);
+  if (backends.empty()) throw InputError("refinement needs at least one backend");
+  const std::vector<int>& ladder = settings.substeps;
+  const std::size_t rungs = ladder.size();
+  const std::size_t per_rung = 1 + static_cast<std::size_t>(std::max(0, settings.samples));
+  std::vector<Kept> kept = run_episodes(backends, settings, run);
   RefinementStudy study;
   study.settings = settings;
   study.control_period = control_period;
   study.clearance = clearance;
-  std::vector<std::vector<Kept>> main_runs(engines);
-  for (std::size_t b = 0; b < engines; ++b) {
+  std::vector<std::vector<Kept>> main_runs(backends.size());
+  for (std::size_t b = 0; b < backends.size(); ++b) {
     EngineLadder e;
     e.backend = backends[b];
     std::vector<std::vector<Kept>> perturbed(rungs);
@@ -296,25 +330,7 @@ RefinementStudy run_refinement(const std::vector<std::string>& backends,
     analyse(e, main_runs[b], perturbed, settings);
     study.engines.push_back(std::move(e));
   }
-  for (std::size_t a = 0; a < engines; ++a) {
-    for (std::size_t c = a + 1; c < engines; ++c) {
-      study.pairs.emplace_back(static_cast<int>(a), static_cast<int>(c));
-    }
-  }
-  for (std::size_t k = 0; k < rungs; ++k) {
-    std::vector<double> row;
-    double largest = 0.0;
-    bool agree = true;
-    for (const auto& [a, c] : study.pairs) {
-      const auto ai = static_cast<std::size_t>(a), ci = static_cast<std::size_t>(c);
-      row.push_back(trajectory_distance(main_runs[ai][k].trajectory, main_runs[ci][k].trajectory));
-      largest = std::max(largest, row.back());
-      agree = agree && main_runs[ai][k].outcome == main_runs[ci][k].outcome;
-    }
-    study.pair_distance.push_back(std::move(row));
-    study.cross_engine.push_back(largest);
-    study.outcomes_agree.push_back(agree);
-  }
+  compare_engines(study, main_runs);
   return study;
 }
 

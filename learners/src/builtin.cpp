@@ -16,9 +16,8 @@ constexpr int kMaxRepeats = 1000;  // FD's rollouts per estimate
 
 // one estimate from n rollouts: a batch of n
 void batch_of_size(ParamSet& p, int rollouts) { p.set("batch_size", rollouts); }
-}  // namespace
 
-void register_builtin_learners(Registry<LearnerEntry>& registry) {
+LearnerEntry fd_entry() {
   LearnerEntry fd;
   fd.name = "fd";
   fd.description =
@@ -55,8 +54,10 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     p.set("perturbation_count", rollouts / 2);
     p.set("rollouts_per_estimate", 1);
   };
-  registry.add(std::move(fd));
+  return fd;
+}
 
+LearnerEntry reinforce_entry() {
   LearnerEntry reinforce;
   reinforce.name = "reinforce";
   reinforce.description =
@@ -79,8 +80,10 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     return std::make_unique<Reinforce>(setup.initial, c);
   };
   reinforce.one_batch = batch_of_size;
-  registry.add(std::move(reinforce));
+  return reinforce;
+}
 
+LearnerEntry pi2_entry() {
   LearnerEntry pi2;
   pi2.name = "pi2";
   pi2.description =
@@ -99,50 +102,52 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     return std::make_unique<Pi2>(setup.initial, c);
   };
   pi2.one_batch = batch_of_size;
-  registry.add(std::move(pi2));
+  return pi2;
+}
 
-  // PI^BB and CEM: one Gaussian search, two weightings (gaussian_search.hpp)
-  for (const SearchWeighting weighting : {SearchWeighting::pi_bb, SearchWeighting::cem}) {
-    const bool pibb = weighting == SearchWeighting::pi_bb;
-    LearnerEntry e;
-    e.name = pibb ? "pibb" : "cem";
-    e.description = pibb ? "PI^BB (Stulp & Sigaud 2012): Gaussian search over theta, PI^2's "
-                           "weights on whole-rollout costs, covariance adaptation"
-                         : "cross-entropy method: Gaussian search over theta, the mean of the "
-                           "e best samples, covariance adaptation";
-    e.needs = SampleNeeds::cost;  // the samples are the exploration: rollouts run noise-free
-    e.params = {
-        integer_param("batch_size", 10, 2, kMaxBatch, "K samples of theta per update"),
-        pibb ? real_param("h", 10.0, 0.0, 1e6, "sharpness of the weights exp(-h normalised C)")
-             : integer_param("elites", 5, 1, kMaxBatch, "e best samples that share the weight"),
-        real_param("variance", 0.01, 1e-12, 1e6, "Sigma_0 = variance I"),
-        integer_param("covariance", 2, 0, 2,
-                      "0 fixed, 1 decay (Sigma <- decay^2 Sigma), 2 adapt (reward-weighted)"),
-        real_param("decay", 0.95, 1e-6, 1.0, "covariance = 1: the decay factor"),
-        real_param("adaptation_rate", 0.3, 1e-6, 1.0,
-                   "covariance = 2: weight of the new estimate against the old Sigma"),
-        real_param("min_variance", 1e-8, 0.0, 1e6, "covariance = 2: added to the diagonal"),
-    };
-    e.make = [weighting](const ParamSet& p, const LearnerSetup& setup) -> std::unique_ptr<Learner> {
-      GaussianSearchConfig c;
-      c.weighting = weighting;
-      c.batch_size = p.integer("batch_size");
-      if (weighting == SearchWeighting::pi_bb) {
-        c.h = p.real("h");
-      } else {
-        c.elites = p.integer("elites");
-      }
-      c.variance = p.real("variance");
-      c.covariance = static_cast<CovarianceUpdate>(p.integer("covariance"));
-      c.decay = p.real("decay");
-      c.adaptation_rate = p.real("adaptation_rate");
-      c.min_variance = p.real("min_variance");
-      return std::make_unique<GaussianSearch>(setup.initial, c, setup.key);
-    };
-    e.one_batch = batch_of_size;
-    registry.add(std::move(e));
-  }
+// PI^BB and CEM: one Gaussian search, two weightings (gaussian_search.hpp)
+LearnerEntry search_entry(SearchWeighting weighting) {
+  const bool pibb = weighting == SearchWeighting::pi_bb;
+  LearnerEntry e;
+  e.name = pibb ? "pibb" : "cem";
+  e.description = pibb ? "PI^BB (Stulp & Sigaud 2012): Gaussian search over theta, PI^2's "
+                         "weights on whole-rollout costs, covariance adaptation"
+                       : "cross-entropy method: Gaussian search over theta, the mean of the "
+                         "e best samples, covariance adaptation";
+  e.needs = SampleNeeds::cost;  // the samples are the exploration: rollouts run noise-free
+  e.params = {
+      integer_param("batch_size", 10, 2, kMaxBatch, "K samples of theta per update"),
+      pibb ? real_param("h", 10.0, 0.0, 1e6, "sharpness of the weights exp(-h normalised C)")
+           : integer_param("elites", 5, 1, kMaxBatch, "e best samples that share the weight"),
+      real_param("variance", 0.01, 1e-12, 1e6, "Sigma_0 = variance I"),
+      integer_param("covariance", 2, 0, 2,
+                    "0 fixed, 1 decay (Sigma <- decay^2 Sigma), 2 adapt (reward-weighted)"),
+      real_param("decay", 0.95, 1e-6, 1.0, "covariance = 1: the decay factor"),
+      real_param("adaptation_rate", 0.3, 1e-6, 1.0,
+                 "covariance = 2: weight of the new estimate against the old Sigma"),
+      real_param("min_variance", 1e-8, 0.0, 1e6, "covariance = 2: added to the diagonal"),
+  };
+  e.make = [weighting](const ParamSet& p, const LearnerSetup& setup) -> std::unique_ptr<Learner> {
+    GaussianSearchConfig c;
+    c.weighting = weighting;
+    c.batch_size = p.integer("batch_size");
+    if (weighting == SearchWeighting::pi_bb) {
+      c.h = p.real("h");
+    } else {
+      c.elites = p.integer("elites");
+    }
+    c.variance = p.real("variance");
+    c.covariance = static_cast<CovarianceUpdate>(p.integer("covariance"));
+    c.decay = p.real("decay");
+    c.adaptation_rate = p.real("adaptation_rate");
+    c.min_variance = p.real("min_variance");
+    return std::make_unique<GaussianSearch>(setup.initial, c, setup.key);
+  };
+  e.one_batch = batch_of_size;
+  return e;
+}
 
+LearnerEntry cmaes_entry() {
   LearnerEntry cmaes;
   cmaes.name = "cmaes";
   cmaes.description =
@@ -162,7 +167,18 @@ void register_builtin_learners(Registry<LearnerEntry>& registry) {
     return std::make_unique<Cmaes>(setup.initial, c, setup.key);
   };
   cmaes.one_batch = [](ParamSet& p, int rollouts) { p.set("population", rollouts); };
-  registry.add(std::move(cmaes));
+  return cmaes;
+}
+
+}  // namespace
+
+void register_builtin_learners(Registry<LearnerEntry>& registry) {
+  registry.add(fd_entry());
+  registry.add(reinforce_entry());
+  registry.add(pi2_entry());
+  registry.add(search_entry(SearchWeighting::pi_bb));
+  registry.add(search_entry(SearchWeighting::cem));
+  registry.add(cmaes_entry());
 }
 
 }  // namespace peglab

@@ -96,6 +96,23 @@ std::vector<Eigen::VectorXd> Cmaes::ask() {
   return samples_;
 }
 
+// The rank-mu term sum_i w_i y_i y_i^T, a negative weight (active CMA) scaled by n over the
+// squared Mahalanobis length of its y_i
+Eigen::MatrixXd Cmaes::rank_mu_update(const Eigen::MatrixXd& y,
+                                      const Eigen::MatrixXd& c_inv_sqrt) const {
+  const Eigen::Index n = mean_.size();
+  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < p_.lambda; ++i) {
+    double w = p_.weights[i];
+    if (w < 0.0) {
+      const double norm2 = (c_inv_sqrt * y.col(i)).squaredNorm();
+      w = norm2 > 0.0 ? w * n / norm2 : 0.0;
+    }
+    rank_mu += w * y.col(i) * y.col(i).transpose();
+  }
+  return rank_mu;
+}
+
 UpdateInfo Cmaes::tell(const std::vector<RolloutSample>& batch) {
   detail::check_batch_size("cmaes", batch.size(), static_cast<std::size_t>(p_.lambda));
   const std::vector<Eigen::VectorXd> xs = ask();  // the samples these results are of
@@ -107,15 +124,13 @@ UpdateInfo Cmaes::tell(const std::vector<RolloutSample>& batch) {
   double cost_sum = 0.0;
   for (int k = 0; k < p_.lambda; ++k) {
     const RolloutSample& s = batch[static_cast<std::size_t>(k)];
+    costs[k] = usable(s) ? s.cost : std::numeric_limits<double>::infinity();
     if (usable(s)) {
-      costs[k] = s.cost;
       cost_sum += s.cost;
       ++kept;
-    } else {
-      costs[k] = std::numeric_limits<double>::infinity();
-      ++info.excluded;
     }
   }
+  info.excluded = p_.lambda - static_cast<int>(kept);
   const int generation = iteration_;
   ++iteration_;
   if (!detail::summarise_kept(info, kept, batch.size(), cost_sum)) return info;
@@ -146,15 +161,7 @@ UpdateInfo Cmaes::tell(const std::vector<RolloutSample>& batch) {
           : 0.0;
   Eigen::VectorXd p_c =
       (1.0 - p_.c_c) * p_c_ + h_sigma * std::sqrt(p_.c_c * (2.0 - p_.c_c) * p_.mu_eff) * y_w;
-  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < p_.lambda; ++i) {
-    double w = p_.weights[i];
-    if (w < 0.0) {
-      const double norm2 = (c_inv_sqrt * y.col(i)).squaredNorm();
-      w = norm2 > 0.0 ? w * n / norm2 : 0.0;
-    }
-    rank_mu += w * y.col(i) * y.col(i).transpose();
-  }
+  const Eigen::MatrixXd rank_mu = rank_mu_update(y, c_inv_sqrt);
   const double delta = (1.0 - h_sigma) * p_.c_c * (2.0 - p_.c_c);
   Eigen::MatrixXd c = (1.0 + p_.c_1 * delta - p_.c_1 - p_.c_mu * p_.weights.sum()) * c_ +
                       p_.c_1 * p_c * p_c.transpose() + p_.c_mu * rank_mu;

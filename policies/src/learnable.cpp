@@ -120,11 +120,10 @@ class LinearLearnable final : public LearnablePolicy {
     if (noise_free) config.variance.setZero();
     LinearGaussianPolicy policy(config);
     policy.set_parameters(theta);
-    return sampled(std::move(policy),
-                   [](const LinearGaussianPolicy& p, const Trajectory& tr, const Task& task) {
-                     return linear_gaussian_sample(p, tr, task.episode().goal,
-                                                   declared_state_costs(task, tr));
-                   });
+    return sampled(std::move(policy), [](const LinearGaussianPolicy& p, const Trajectory& tr,
+                                         const Task& task) {
+      return linear_gaussian_sample(p, tr, task.episode().goal, declared_state_costs(task, tr));
+    });
   }
 
  private:

@@ -413,7 +413,11 @@ void Coordinator::release() {
 
 // ---- a worker (every other rank) -----------------------------------------------------
 
-int serve_suite(const Catalog& catalog, const SuiteArgs& args, Messenger& messenger) {
+namespace {
+
+// A worker's start: the suite loaded and planned, HELLO sent (or FAILED with why not)
+std::optional<SuiteSpec> start_worker(const Catalog& catalog, const SuiteArgs& args,
+                                      Messenger& messenger, std::vector<PlannedUnit>& units) {
   const auto fail = [&](int kind, const std::string& text) {
     Writer w;
     w.u64(static_cast<std::uint64_t>(kind));
@@ -421,7 +425,6 @@ int serve_suite(const Catalog& catalog, const SuiteArgs& args, Messenger& messen
     messenger.send(0, kFailed, w.take());
   };
   std::optional<SuiteSpec> spec;
-  std::vector<PlannedUnit> units;
   try {
     if (!args.worker_failure.empty()) {
       fail(args.worker_failure_is_input ? 2 : 1, args.worker_failure);
@@ -441,58 +444,83 @@ int serve_suite(const Catalog& catalog, const SuiteArgs& args, Messenger& messen
     hello.text(messenger.host());
     messenger.send(0, kHello, hello.take());
   }
-  g_stop.store(false);
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  std::map<std::string, const PlannedUnit*> index = by_key(units);
-  std::unique_ptr<ResultStore> phase1;  // the coordinator's results, for phase 2
-  const long die_after = messenger.rank() == 1 ? worker_die_after() : 0;
-  long ran = 0;
-  int status = 0;
-  {
-    UnitPool pool(std::max(1, args.jobs));
+  return spec;
+}
+
+// What the coordinator sends a worker: work, an interrupt, phase 2's store, or the end
+class WorkerLoop {
+ public:
+  WorkerLoop(const SuiteSpec* spec, Messenger& messenger, std::vector<PlannedUnit> units, int slots)
+      : spec_(spec), messenger_(messenger), units_(std::move(units)), pool_(slots) {
+    index_ = by_key(units_);
+  }
+  // Until STOP: returns when told to end
+  void run() {
+    const long die_after = messenger_.rank() == 1 ? worker_die_after() : 0;
+    long ran = 0;
     for (bool stop = false; !stop;) {
       bool busy = false;
-      while (std::optional<Message> m = messenger.poll()) {
+      while (std::optional<Message> m = messenger_.poll()) {
         busy = true;
         if (m->tag == kStop) {
           stop = true;
           break;
         }
-        if (m->tag == kInterrupt) {
-          g_stop.store(true);
-        } else if (m->tag == kWork) {
-          const auto it = index.find(m->bytes);
-          if (it == index.end()) {
-            UnitResult r;
-            r.key = m->bytes;
-            r.error = fmt::format("rank {} has no unit '{}'", messenger.rank(), m->bytes);
-            messenger.send(0, kResult, encode(r));
-          } else {
-            pool.submit(it->second);
-          }
-        } else if (m->tag == kPhase) {
-          if (!pool.idle()) {
-            throw RunError("the coordinator began phase 2 while this worker had a unit out");
-          }
-          phase1 = ResultStore::from_snapshot(m->bytes);
-          units = plan_dependent(*spec, *phase1, {});
-          index = by_key(units);
-        }
+        handle(*m);
       }
-      while (std::optional<UnitResult> r = pool.take()) {
+      while (std::optional<UnitResult> r = pool_.take()) {
         busy = true;
         if (die_after > 0 && ++ran >= die_after) std::raise(SIGKILL);  // test hook
-        messenger.send(0, kResult, encode(*r));
+        messenger_.send(0, kResult, encode(*r));
       }
       if (!busy) pause_briefly();
     }
-    if (!pool.idle()) g_stop.store(true);  // stopped with units running: end them early
+    if (!pool_.idle()) g_stop.store(true);  // stopped with units running: end them early
+  }
+
+ private:
+  void handle(const Message& m) {
+    if (m.tag == kInterrupt) {
+      g_stop.store(true);
+    } else if (m.tag == kWork) {
+      const auto it = index_.find(m.bytes);
+      if (it != index_.end()) return pool_.submit(it->second);
+      UnitResult r;
+      r.key = m.bytes;
+      r.error = fmt::format("rank {} has no unit '{}'", messenger_.rank(), m.bytes);
+      messenger_.send(0, kResult, encode(r));
+    } else if (m.tag == kPhase) {
+      if (!pool_.idle()) {
+        throw RunError("the coordinator began phase 2 while this worker had a unit out");
+      }
+      phase1_ = ResultStore::from_snapshot(m.bytes);  // the coordinator's results
+      units_ = plan_dependent(*spec_, *phase1_, {});
+      index_ = by_key(units_);
+    }
+  }
+  const SuiteSpec* spec_;
+  Messenger& messenger_;
+  std::vector<PlannedUnit> units_;
+  std::map<std::string, const PlannedUnit*> index_;
+  std::unique_ptr<ResultStore> phase1_;
+  UnitPool pool_;  // last: its threads end before the units they run
+};
+
+}  // namespace
+
+int serve_suite(const Catalog& catalog, const SuiteArgs& args, Messenger& messenger) {
+  std::vector<PlannedUnit> units;
+  const std::optional<SuiteSpec> spec = start_worker(catalog, args, messenger, units);
+  g_stop.store(false);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  {
+    WorkerLoop loop(spec ? &*spec : nullptr, messenger, std::move(units), std::max(1, args.jobs));
+    loop.run();
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (!spec) status = 2;
-  return status;
+  return spec ? 0 : 2;
 }
 
 }  // namespace peglab::suite_detail

@@ -361,11 +361,18 @@ class MujocoWorld final : public World {
     std::ostringstream x;
     x.imbue(std::locale::classic());
     x.precision(17);  // round-trips every double exactly
+    mjcf_options(x);
+    mjcf_bodies(x);
+    mjcf_pairs(x);
+    return x.str();
+  }
+
+  // the model's compiler, options and sizes, up to <worldbody>
+  void mjcf_options(std::ostream& x) const {
     const MujocoSettings& s = settings_;
     static constexpr const char* kSolver[] = {"PGS", "CG", "Newton"};
     static constexpr const char* kIntegrator[] = {"Euler", "RK4", "implicit"};
     static constexpr const char* kCone[] = {"pyramidal", "elliptic"};
-
     x << "<mujoco model=\"peglab\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
       << "  <option timestep=\"" << kProvisionalDt << "\" gravity=\"" << gravity_.x << ' '
@@ -375,21 +382,24 @@ class MujocoWorld final : public World {
       << "\" noslip_iterations=\"" << s.noslip_iterations << "\"/>\n"
       << "  <size njmax=\"" << s.max_constraints << "\" nconmax=\"" << s.max_contacts << "\"/>\n"
       << "  <worldbody>\n";
+  }
 
-    auto box = [&](const BodyDef& d) {
-      const double hw = d.shape.half_width;
-      const double hh = d.shape.half_height;
-      x << "type=\"box\" size=\"" << hw << ' ' << hh << ' ' << std::max(hw, hh)
-        << "\" contype=\"0\" conaffinity=\"0\"";
-    };
+  static void box_geom(std::ostream& x, const BodyDef& d) {
+    const double hw = d.shape.half_width;
+    const double hh = d.shape.half_height;
+    x << "type=\"box\" size=\"" << hw << ' ' << hh << ' ' << std::max(hw, hh)
+      << "\" contype=\"0\" conaffinity=\"0\"";
+  }
 
+  // the fixed bodies as world geoms, each dynamic one a body on slide x, slide y, hinge z
+  void mjcf_bodies(std::ostream& x) const {
     for (std::size_t i = 0; i < defs_.size(); ++i) {
       const BodyDef& d = defs_[i];
       if (d.type != BodyType::fixed) continue;
       const double half = 0.5 * d.pose.theta;
       x << "    <geom name=\"" << geom_name(i) << "\" pos=\"" << d.pose.x << ' ' << d.pose.y
         << " 0\" quat=\"" << std::cos(half) << " 0 0 " << std::sin(half) << "\" ";
-      box(d);
+      box_geom(x, d);
       x << "/>\n";
     }
     for (std::size_t i = 0; i < defs_.size(); ++i) {
@@ -407,10 +417,16 @@ class MujocoWorld final : public World {
         << "      <inertial pos=\"0 0 0\" mass=\"" << d.mass << "\" diaginertia=\"" << inertia
         << ' ' << inertia << ' ' << inertia << "\"/>\n"
         << "      <geom name=\"" << geom_name(i) << "\" ";
-      box(d);
+      box_geom(x, d);
       x << "/>\n"
         << "    </body>\n";
     }
+    x << "  </worldbody>\n";
+  }
+
+  // every contact pair with its friction and solver parameters
+  void mjcf_pairs(std::ostream& x) const {
+    const MujocoSettings& s = settings_;
     // solref/solimp of every pair. With depth_fix the stiffness is given directly
     // (solref = -stiffness -damping, MuJoCo's "direct" form) as twice the standard
     // K = 1 / (dmax^2 timeconst^2 dampratio^2) with the standard B = 2 / (dmax timeconst),
@@ -426,9 +442,7 @@ class MujocoWorld final : public World {
     sol << "solref=\"" << solref[0] << ' ' << solref[1] << "\" solimp=\"" << s.solimp_dmin << ' '
         << s.solimp_dmax << ' ' << (s.depth_fix ? 0.5 : 1.0) * s.solimp_width << '"';
     const std::string solver_params = sol.str();
-
-    x << "  </worldbody>\n"
-      << "  <contact>\n";
+    x << "  <contact>\n";
     for (std::size_t i = 0; i < defs_.size(); ++i) {
       if (defs_[i].type != BodyType::dynamic) continue;
       for (std::size_t j = 0; j < defs_.size(); ++j) {
@@ -442,7 +456,6 @@ class MujocoWorld final : public World {
     }
     x << "  </contact>\n"
       << "</mujoco>\n";
-    return x.str();
   }
 
   void ensure_model() {

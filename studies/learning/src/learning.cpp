@@ -66,8 +66,8 @@ NamedValues learning_run_identity(const std::string& key, const std::string& gro
 }
 
 std::vector<Column> learning_run_identity_columns() {
-  return {{"key", ColumnType::text},    {"grp", ColumnType::text},
-          {"policy", ColumnType::text}, {"backend", ColumnType::text},
+  return {{"key", ColumnType::text},     {"grp", ColumnType::text},
+          {"policy", ColumnType::text},  {"backend", ColumnType::text},
           {"learner", ColumnType::text}, {"seed", ColumnType::integer}};
 }
 

@@ -87,8 +87,8 @@ Unit SensitivityStudy::sensitivity_unit(const LearningGroup& g, const std::strin
     const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
     if (r.stopped) return {};
     NamedValues row = learning_run_identity(key, group, problem);
-    row.insert(row.end(), {{"point", static_cast<long long>(index)},
-                           {"theta0", join_theta(problem.initial)}});
+    row.insert(row.end(),
+               {{"point", static_cast<long long>(index)}, {"theta0", join_theta(problem.initial)}});
     for (auto& v : learning_outcome(r)) row.push_back(std::move(v));
     StoreRows rows("sensitivity");
     rows.add(row);

@@ -79,6 +79,49 @@ struct RawPegBullet::Impl {
     }
   }
 
+  // the adapter's solver settings, and no gravity
+  static void configure(btDiscreteDynamicsWorld& world) {
+    btContactSolverInfo& info = world.getSolverInfo();
+    info.m_numIterations = kSolverIterations;
+    info.m_erp = kErp;
+    info.m_erp2 = kErp;
+    info.m_splitImpulseTurnErp = kTurnErp;
+    info.m_splitImpulse = 1;
+    info.m_splitImpulsePenetrationThreshold = -0.0;
+    info.m_warmstartingFactor = 0.0;
+    world.setGravity(btVector3(0.0, 0.0, 0.0));
+  }
+
+  // box i as the adapter builds it: the peg held in the plane, never asleep
+  std::unique_ptr<btRigidBody> make_body(std::size_t i) const {
+    const Box& b = boxes[i];
+    const double mass = b.dynamic ? kPegMass : 0.0;
+    const double w = 2.0 * b.hw, h = 2.0 * b.hh;
+    const double inertia = b.dynamic ? kPegMass * (w * w + h * h) / 12.0 : 0.0;
+    btTransform start;
+    start.setIdentity();
+    start.setOrigin(btVector3(b.x, b.y, 0.0));
+    start.setRotation(btQuaternion(btVector3(0.0, 0.0, 1.0), b.theta));
+    btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shapes[i].get(),
+                                                btVector3(inertia, inertia, inertia));
+    ci.m_startWorldTransform = start;
+    ci.m_friction = std::sqrt(kFriction);
+    ci.m_restitution = std::sqrt(kRestitution);
+    ci.m_linearDamping = 0.0;
+    ci.m_angularDamping = 0.0;
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setUserIndex(static_cast<int>(i));
+    body->setActivationState(DISABLE_DEACTIVATION);
+    if (b.dynamic) {
+      body->setLinearFactor(btVector3(1.0, 1.0, 0.0));
+      body->setAngularFactor(btVector3(0.0, 0.0, 1.0));
+      body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+      body->setLinearVelocity(btVector3(0.0, 0.0, 0.0));
+      body->setAngularVelocity(btVector3(0.0, 0.0, 0.0));
+    }
+    return body;
+  }
+
   void episode(double* final_state) {
     // declared in this order so that the world goes first (removing the bodies), then the
     // bodies, solver, broadphase and dispatcher (the adapter's Engine)
@@ -90,44 +133,10 @@ struct RawPegBullet::Impl {
     btSequentialImpulseConstraintSolver solver;
     std::array<std::unique_ptr<btRigidBody>, 4> bodies;
     btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, configuration.get());
-    btContactSolverInfo& info = world.getSolverInfo();
-    info.m_numIterations = kSolverIterations;
-    info.m_erp = kErp;
-    info.m_erp2 = kErp;
-    info.m_splitImpulseTurnErp = kTurnErp;
-    info.m_splitImpulse = 1;
-    info.m_splitImpulsePenetrationThreshold = -0.0;
-    info.m_warmstartingFactor = 0.0;
-    world.setGravity(btVector3(0.0, 0.0, 0.0));
-
+    configure(world);
     for (std::size_t i = 0; i < boxes.size(); ++i) {
-      const Box& b = boxes[i];
-      const double mass = b.dynamic ? kPegMass : 0.0;
-      const double w = 2.0 * b.hw, h = 2.0 * b.hh;
-      const double inertia = b.dynamic ? kPegMass * (w * w + h * h) / 12.0 : 0.0;
-      btTransform start;
-      start.setIdentity();
-      start.setOrigin(btVector3(b.x, b.y, 0.0));
-      start.setRotation(btQuaternion(btVector3(0.0, 0.0, 1.0), b.theta));
-      btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shapes[i].get(),
-                                                  btVector3(inertia, inertia, inertia));
-      ci.m_startWorldTransform = start;
-      ci.m_friction = std::sqrt(kFriction);
-      ci.m_restitution = std::sqrt(kRestitution);
-      ci.m_linearDamping = 0.0;
-      ci.m_angularDamping = 0.0;
-      bodies[i] = std::make_unique<btRigidBody>(ci);
-      btRigidBody& body = *bodies[i];
-      body.setUserIndex(static_cast<int>(i));
-      body.setActivationState(DISABLE_DEACTIVATION);
-      if (b.dynamic) {
-        body.setLinearFactor(btVector3(1.0, 1.0, 0.0));
-        body.setAngularFactor(btVector3(0.0, 0.0, 1.0));
-        body.setFlags(body.getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-        body.setLinearVelocity(btVector3(0.0, 0.0, 0.0));
-        body.setAngularVelocity(btVector3(0.0, 0.0, 0.0));
-      }
-      world.addRigidBody(&body);
+      bodies[i] = make_body(i);
+      world.addRigidBody(bodies[i].get());
     }
     btRigidBody& peg = *bodies[3];
 

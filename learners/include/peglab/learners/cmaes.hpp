@@ -67,6 +67,7 @@ class Cmaes final : public Learner {
   const Eigen::MatrixXd& covariance() const { return c_; }
 
  private:
+  Eigen::MatrixXd rank_mu_update(const Eigen::MatrixXd& y, const Eigen::MatrixXd& c_inv_sqrt) const;
   CmaesParameters p_;
   Eigen::VectorXd mean_;
   double sigma_;
