@@ -1,5 +1,6 @@
 # Known-answer tests of the learners (FD, REINFORCE, PI^2), the trajectory -> sample
-# adapters, the cost functions and the linear Gaussian policy. Engine-free: no backend.
+# adapters, the cost functions, the linear Gaussian policy and the example plugin's
+# via_points policy. Engine-free: no backend.
 add_executable(peglab_learner_tests
   main.cpp
   finite_differences_test.cpp
@@ -11,7 +12,10 @@ add_executable(peglab_learner_tests
   builtin_test.cpp
   step_bound_test.cpp
   gaussian_search_test.cpp
-  cmaes_test.cpp)
+  cmaes_test.cpp
+  via_points_test.cpp
+  # the example plugin's learnable policy, compiled in: its known answers are tested here
+  ${PROJECT_SOURCE_DIR}/examples/plugin/src/via_points.cpp)
 target_link_libraries(peglab_learner_tests PRIVATE
   peglab::learners peglab::policies peglab::core doctest::doctest)
 peglab_configure_target(peglab_learner_tests)
