@@ -89,10 +89,11 @@ const Entry& named(const Registry<Entry>& registry, const std::string& name,
 }
 
 void resolve_task(LearningProblem& p, const TaskEntry& entry, const ExperimentFile& file) {
-  ParamSet task_params = entry.default_params();
-  file.apply("task", task_params);
+  p.task_entry = &entry;
+  p.task_params = entry.default_params();
+  file.apply("task", p.task_params);
   try {
-    p.task = entry.make(task_params);
+    p.task = entry.make(p.task_params);
   } catch (const InputError& e) {  // a combination of keys: name the table
     throw InputError(file.where("task", "") + e.what());
   }
@@ -275,6 +276,23 @@ LearningProblem with_policy_param(const LearningProblem& problem, const std::str
   p.policy = p.policy_entry->learnable.make(
       LearnableSetup{p.learning_policy_params, p.cost_params, p.learner.needs, *p.task});
   p.initial = p.policy->initial();
+  return p;
+}
+
+LearningProblem with_task_params(const LearningProblem& problem,
+                                 const std::vector<std::pair<std::string, double>>& values) {
+  LearningProblem p = problem;
+  for (const auto& [key, value] : values) {
+    if (!p.task_params.has(key)) {
+      throw InputError(fmt::format("task '{}' has no parameter '{}'", p.task_name, key));
+    }
+    p.task_params.set(key, value);
+  }
+  p.task = p.task_entry->make(p.task_params);
+  const Eigen::VectorXd initial = p.initial;
+  p.policy = p.policy_entry->learnable.make(
+      LearnableSetup{p.learning_policy_params, p.cost_params, p.learner.needs, *p.task});
+  p.initial = initial;
   return p;
 }
 

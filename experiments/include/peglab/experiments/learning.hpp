@@ -41,6 +41,8 @@ struct LearningProblem {
   std::string backend_name;
   std::string learner_name;
   std::shared_ptr<const Task> task;
+  const TaskEntry* task_entry = nullptr;  ///< owned by the Catalog
+  ParamSet task_params;                   ///< [task] over the task's defaults: what made task
   const BackendEntry* backend = nullptr;  ///< owned by the Catalog
   ParamSet backend_settings;
   /// settings for every backend named in [backend.*] (and defaults for the others), so a
@@ -80,6 +82,13 @@ LearningProblem with_learner(const LearningProblem& problem, const ExperimentFil
 /// parameter or the value is out of its range.
 LearningProblem with_policy_param(const LearningProblem& problem, const std::string& key,
                                   double value);
+
+/// The same problem on the task made with some of its parameters changed (e.g. a study
+/// sweeping friction), the policy remade on it (theta_0 kept). InputError naming the
+/// parameter if the task has no such parameter, a value is out of its range, or the task
+/// refuses the combination.
+LearningProblem with_task_params(const LearningProblem& problem,
+                                 const std::vector<std::pair<std::string, double>>& values);
 
 /// The problem on another backend, with that backend's settings from the file.
 LearningProblem on_backend(const LearningProblem& problem, const BackendEntry& backend);

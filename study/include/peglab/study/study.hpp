@@ -18,6 +18,7 @@
 //             claims collected by the writer into the report's claims section.
 
 #include <atomic>
+#include <charconv>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -143,6 +144,11 @@ class SuiteContext {
 inline std::string to_text(const std::string& s) { return s; }
 inline std::string to_text(std::uint64_t v) { return std::to_string(v); }
 inline std::string to_text(std::int64_t v) { return std::to_string(v); }
+/// shortest round-trip form
+inline std::string to_text(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
 
 /// Set by SIGINT/SIGTERM (and by a failed unit): a unit returns early, empty, when it sees
 /// it; a long unit checks it between its episodes.
