@@ -24,3 +24,5 @@ ctest --test-dir "${BUILD_DIR:-$here/build}" --output-on-failure -j 2
 "$here/scripts/check-format.sh"
 # no function longer than 80 lines outside the declarative tables it lists
 "$here/scripts/function_sizes.py" --max 80
+# no #include from a lower library folder to a higher one, and no circle between folders
+"$here/scripts/include_layers.py"

@@ -20,6 +20,12 @@ function(peglab_configure_target target)
       target_compile_options(${target} PUBLIC -fsanitize=address,undefined
                              -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
       target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+      # Eigen turns off "malloc is already aligned" under ASan and then frees through an
+      # offset pointer; libdart (built without ASan) frees the same Eigen storage with plain
+      # free(), and the dynamic linker may pair one's resize() with the other's destructor:
+      # a bad-free in BoxedLcpConstraintSolver (CI, 2026-12-21). glibc's and ASan's malloc
+      # both return 16-byte-aligned blocks on x86-64, so Debian's choice (1) is kept here.
+      target_compile_definitions(${target} PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
       # GCC 12 reports false maybe-uninitialized warnings in instrumented code (std::optional
       # of an Eigen matrix, copied); the sanitizers check the real thing at run time
       if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -1,18 +1,25 @@
-// An example plugin: one task, one policy and one learner, registered at run time.
+// An example plugin: two tasks, two policies (one learnable), one learner and one suite
+// study, registered at run time.
 //
 //   corner_box     a box on a floor, pushed into the corner a wall makes with it (gravity
 //                  in the plane, friction: the contact decides the outcome)
 //   pusher_box     a pusher pushes a box to a goal; policies see the box (pusher_box.cpp:
 //                  a task with several bodies, its own observation, cost and success)
 //   constant_push  a constant wrench, the simplest open-loop policy
+//   via_points     a learnable policy: a PD tracking a reference through learned via
+//                  points (via_points.cpp)
 //   random_search  an elitist (1 + lambda) random search over theta: proposals
 //                  theta + sigma N(0, I), keep the best if it beats theta's own cost
+//   friction_sweep a suite study: learned policies again with the friction scaled
+//                  (friction_sweep.cpp)
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "friction_sweep.hpp"
 #include "peglab/plugin/plugin.hpp"
 #include "pusher_box.hpp"
+#include "via_points.hpp"
 
 namespace {
 
@@ -175,6 +182,7 @@ PEGLAB_PLUGIN(catalog) {
     return std::make_unique<ConstantPush>(Action(p.real("fx"), p.real("fy"), p.real("torque")));
   };
   catalog.policies.add(std::move(push));
+  catalog.policies.add(peglab_example::via_points_policy());
 
   LearnerEntry search;
   search.name = "random_search";
@@ -187,4 +195,5 @@ PEGLAB_PLUGIN(catalog) {
                                           p.real("sigma"));
   };
   catalog.learners.add(std::move(search));
+  catalog.studies.add(peglab_example::friction_sweep_study());
 }
