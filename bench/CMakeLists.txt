@@ -1,5 +1,5 @@
 # peglab-bench: peglab's rollouts beside the raw engine loops (backends/<engine>/bench/),
-# batch rollouts on 1 and 2 threads, reset cost, learner updates. See BENCHMARKS.md.
+# batch rollouts on 1 and 2 threads, reset cost, learner updates. See docs/benchmarks.md.
 find_package(benchmark REQUIRED)
 find_package(TBB REQUIRED CONFIG)
 

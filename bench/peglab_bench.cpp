@@ -1,5 +1,5 @@
 // peglab-bench: what a peglab rollout costs beside the engine's own loop, how batches
-// scale with threads, what a reset and a learner update cost. See BENCHMARKS.md.
+// scale with threads, what a reset and a learner update cost. See docs/benchmarks.md.
 //
 // For each built backend:
 //   overhead/<backend>  one raw engine episode (backends/<engine>/bench/, no peglab type) and

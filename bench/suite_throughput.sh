@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A suite's throughput in one process and over MPI, measured side by side in one run
-# (BENCHMARKS.md "Suites over MPI"):
+# (docs/benchmarks.md "Suites over MPI"):
 #   bench/suite_throughput.sh [PEGLAB] [REPEATS]
 # Each repeat runs bench/suites/throughput.toml four ways, in turn: one process with
 # --jobs 1 and --jobs 2, and mpirun with 1 and 2 workers (-n 2, -n 3: the coordinator

@@ -8,7 +8,7 @@ function(peglab_configure_target target)
       target_compile_options(${target} PRIVATE -Werror)
     endif()
     if(PEGLAB_TSAN)
-      # ThreadSanitizer (README "Sanitizers": the runs and suppressions it needs)
+      # ThreadSanitizer (docs/testing.md: the runs and suppressions it needs)
       # PUBLIC: whatever links a peglab target (a plugin, installed or not) is built the same way
       target_compile_options(${target} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
       target_link_options(${target} PUBLIC -fsanitize=thread)

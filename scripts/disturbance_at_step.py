@@ -13,7 +13,7 @@ come from the same suite file. Printed: the pooled successes and episodes flagge
 diverged, per physics step and magnitude. At the suite's own step the counts are the
 report's, to the episode; a disturbance is drawn per control step (noise) or in seconds
 (pushes), so it is the same at every physics step. Use it to see whether a verdict
-under disturbances survives refining dt (README "Disturbances").
+under disturbances survives refining dt (docs/disturbances.md).
 """
 
 import argparse

@@ -83,7 +83,7 @@ add_test(NAME cli_mpi
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out "${_mpiexec}"
           $<TARGET_FILE:peglab_test_extra_plugin>)
 set_tests_properties(cli_mpi PROPERTIES SKIP_RETURN_CODE 77)
-# The scheduling simulation behind BENCHMARKS.md "Suites over MPI": known answers.
+# The scheduling simulation behind docs/benchmarks.md "Suites over MPI": known answers.
 add_test(NAME schedule_sim
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/schedule_sim_test.py ${PROJECT_SOURCE_DIR})
 # The installed package: cmake --install into a scratch prefix, the example plugin built
@@ -91,6 +91,13 @@ add_test(NAME schedule_sim
 add_test(NAME installed_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out ${CMAKE_CXX_COMPILER})
+
+# The docs' commands as written (issue 25): README's tour run, every other peglab line in
+# docs/ and the READMEs checked (tests/cli/docs_test.py says how far). Needs the example
+# plugin, which the tour loads.
+add_test(NAME docs_commands
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.py ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_out)
 
 # The rollout player (issue 14): a self-contained page, checked in headless Chromium.
 add_test(NAME cli_render

@@ -9,7 +9,7 @@ MuJoCo, through the same C++ as the `peglab` command line.
     problem.evaluate(thetas)["cost"]                # a batch of parameter vectors, in parallel
 
 Errors: bad input raises ValueError with the CLI's message, a failed run RuntimeError.
-See README "Python" for the whole interface and peglab.gym for the Gymnasium contract.
+See docs/python.md for the whole interface and peglab.gym for the Gymnasium contract.
 """
 
 from ._peglab import (  # noqa: F401 (the public interface)

@@ -197,7 +197,7 @@ class PyBatch {
   std::vector<RolloutSample> samples;
   std::vector<char> success;
   std::vector<Trajectory> trajectories;  // kept when asked for (evaluate(trajectories=True))
-  double seconds = 0.0;  // wall time of the C++ batch alone (BENCHMARKS.md "Python")
+  double seconds = 0.0;  // wall time of the C++ batch alone (docs/benchmarks.md "Python")
 };
 
 class PyProblem {

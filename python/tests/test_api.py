@@ -148,7 +148,7 @@ def test_a_plugin_task_is_visible_from_python(example_plugin):
 
 
 def test_the_readmes_cmaes_script_runs_and_reports(source_dir):
-    # examples/python/cmaes_seed_dmp.py as README "Python" shows it; seed 1 on Box2D finds
+    # examples/python/cmaes_seed_dmp.py as docs/python.md shows it; seed 1 on Box2D finds
     # a successful sample in its first generation (measured; README lists seeds 1-10)
     script = os.path.join(source_dir, "examples", "python", "cmaes_seed_dmp.py")
     experiment = os.path.join(source_dir, "experiments", "seed_dmp.toml")

@@ -355,7 +355,7 @@ TEST_CASE("peg_calibration_pd_alone_jams_at_the_slot_mouth") {
 }
 
 TEST_CASE("peg_calibration_documented_forcing_inserts") {
-  // README "Calibration": theta_y = 1.5 (slowing the descent so the rotation settles)
+  // docs/task.md "Calibration": theta_y = 1.5 (slowing the descent so the rotation settles)
   const PegInsertionTask task{PegInsertionConfig{}};
   RolloutRunner runner(make_world(), task);
   const PegRun forced = run_peg(task, runner, 1.5, 0.0);

@@ -1,7 +1,7 @@
 // Accuracy under a refined physics step, in the manner of Erez, Tassa & Todorov (2015):
 // each engine against analytic answers at several step sizes, and against itself on a
 // contact scene. Run on every backend like the rest of the conformance suite; the bounds
-// are the ones measured on all three engines (README "Physics step"), with a margin.
+// are the ones measured on all three engines (docs/physics-step.md), with a margin.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -169,7 +169,7 @@ TEST_CASE("the_peg_jam_converges_under_refinement_at_its_measured_order") {
   // trajectory converges to within 2 cm of the finest by 128 substeps. Measured observed
   // orders (peglab refine --policy pd --substeps 16,32,64,128,256): Box2D 1.00, Bullet
   // 0.98, MuJoCo 1.00, the engines' first-order integrators (with Bullet's contact
-  // breaking threshold at its 0.02 it was 0.47: README "Physics step").
+  // breaking threshold at its 0.02 it was 0.47: docs/physics-step.md).
   const PegInsertionTask task{PegInsertionConfig{}};
   const EpisodeRunner run = [&](const std::string&, int substeps, double, int) {
     RolloutRunner runner(new_world(), task, substeps);

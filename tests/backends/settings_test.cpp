@@ -1,4 +1,4 @@
-// The engine settings the refinement study chose (README "Physics step"), one case each:
+// The engine settings the refinement study chose (docs/physics-step.md), one case each:
 // each setting reaches its engine and does what its `peglab list --params` line says.
 // Engine-specific, so not part of the conformance suite; a case runs only where its
 // engine was built.
@@ -132,7 +132,7 @@ TEST_CASE("bullet_split_impulse_turn_erp_scales_the_rotational_push_out") {
 
 TEST_CASE("bullet_contact_breaking_threshold_moves_the_wedged_peg") {
   // the PD peg wedges at the slot mouth; Bullet's 0.02 keeps stale points that move where
-  // it ends by ~0.1 (README "Physics step"); the default 1e-4 ends near Box2D's
+  // it ends by ~0.1 (docs/physics-step.md); the default 1e-4 ends near Box2D's
   const State fine =
       peg_pd_final_state(world_with("bullet", "contact_breaking_threshold", "1e-4"), 64);
   const State stale =

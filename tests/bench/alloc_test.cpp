@@ -311,7 +311,7 @@ TEST_CASE("the counting allocator sees allocations") {
   CHECK(c.step() == 0);
 }
 
-// KNOWN GAP (BENCHMARKS.md, "Allocations"): Box2D and Bullet allocate inside their step in
+// KNOWN GAP (docs/benchmarks.md, "Allocations"): Box2D and Bullet allocate inside their step in
 // every episode, because the adapters' reset() rebuilds the engine (a new b2World, whose
 // block allocator gets its contact chunk at the first contact; a new Bullet dispatcher,
 // broadphase, solver and world, whose arrays grow again). Those two cases are expected to

@@ -42,7 +42,7 @@ for backend in $("$peglab" list | awk '/^backends:/{on=1;next} /^[a-z]/{on=0} on
   cmp -s "$out/$backend.1.csv" "$out/$backend.2.csv" || fail "$backend: two identical rollouts wrote different CSV"
   awk -F, 'NR > 1 && $12 > 0 {found = 1} END {exit !found}' "$out/$backend.1.csv" ||
     fail "$backend: the PD rollout saw no contact (the determinism check must cover contacts)"
-  # the example task plugin (tasks/push_box, README "Adding a task") runs on every engine
+  # the example task plugin (tasks/push_box, docs/plugins.md "Adding a task") runs on every engine
   expect_status 0 "push_box on $backend" "$peglab" rollout --task push_box --backend "$backend"
   expect_text "$out/stdout" "success: true" "$backend: PD pushes the box to its goal"
   expect_status 0 "push_box far on $backend" "$peglab" rollout --task push_box --backend "$backend" --set task.mass=8
@@ -128,7 +128,7 @@ expect_text "$out/stderr" "unknown backend 'nosuch'" "refine names the unknown b
 expect_status 2 "refine unwritable out" "$peglab" refine --substeps 1,2 --backends box2d \
   --out /nonexistent-dir/x.csv
 expect_status 0 "refine help" "$peglab" refine --help
-# the issue's case (README "Physics step"): at the finest step every engine ends the same
+# the issue's case (docs/physics-step.md): at the finest step every engine ends the same
 # way, within 0.05 m of the others
 expect_status 0 "refine the edge case" "$peglab" refine --policy dmp --set policy.theta_y=0.1151 \
   --set policy.theta_theta=-0.1921 --out "$out/edge.csv"

@@ -45,6 +45,42 @@ if [ -e "$build/python/peglab/__init__.py" ]; then
   ldd "$module" | grep "libpeglab_core" | grep -qF "$prefix/" || fail "the installed Python module loads libpeglab_core from outside the prefix: $(ldd "$module" | grep libpeglab_core)"
 fi
 
+# issue 25: the plugin's own study, friction_sweep, run by the stock installed peglab on the
+# plugin folder's suite file: its table, CSVs, report part and figure. At the nominal
+# friction (scale 1) every policy that learned must succeed again (same engine, same theta,
+# noise-free): the rerun is the learning run's own evaluation.
+plugin_study() {  # plugin.so
+  local res="$out/friction_sweep"
+  "$prefix/bin/peglab" --plugin "$1" suite "$src/examples/plugin/friction_sweep_suite.toml" \
+    --out "$res" >"$out/friction_sweep.log" 2>&1 || { fail "the friction_sweep suite failed: $(tail -5 "$out/friction_sweep.log")"; return; }
+  grep -q "^## Friction sweep" "$res/report.md" || fail "the report has no friction_sweep part"
+  [ -s "$res/figures/friction_sweep.png" ] || fail "the plugin's figure friction_sweep.png was not drawn: $(tail -5 "$out/friction_sweep.log")"
+  grep -q "friction_sweep.png" "$res/report.md" || fail "the report does not show friction_sweep.png"
+  local rows
+  rows=$(($(wc -l <"$res/csv/friction_sweep_summary.csv") - 1))
+  [ "$rows" -eq 70 ] || fail "friction_sweep_summary.csv has $rows rows, not 2 groups x 5 engines x 7 scales"
+  awk -F, 'NR > 1 && $4 == 1 && ($5 != $6 || $6 < 3) { bad = 1; print } END { exit bad }' \
+    "$res/csv/friction_sweep_summary.csv" >"$out/nominal.txt" ||
+    fail "at the nominal friction a learned policy failed again, or fewer than 3 of 5 seeds learned: $(cat "$out/nominal.txt")"
+}
+# ... and its learnable policy, via_points, learned by via_points.toml on every engine with
+# CMA-ES and with FD (a gradient learner it serves through its score-free cost). Bounds:
+# examples/plugin/README.md "Learning via_points" measured seed 1 on each engine.
+plugin_policy() {  # plugin.so
+  local backend learner iterations bound
+  for backend in box2d bullet mujoco ode dart; do
+    for learner in cmaes fd; do
+      "$prefix/bin/peglab" --plugin "$1" learn "$src/examples/plugin/via_points.toml" \
+        --backend "$backend" --learner "$learner" --seed 1 --out "$out/via_${backend}_${learner}" \
+        >"$out/via.txt" 2>&1 || { fail "learn via_points ($backend, $learner) failed: $(tail -3 "$out/via.txt")"; continue; }
+      iterations=$(sed -n 's/^task learned after \([0-9]*\) iterations.*/\1/p' "$out/via.txt")
+      bound=20
+      [ -n "$iterations" ] && [ "$iterations" -le "$bound" ] ||
+        fail "via_points ($backend, $learner, seed 1) not learned within $bound iterations: $(tail -2 "$out/via.txt")"
+    done
+  done
+}
+
 configure() {  # name source
   cmake -S "$2" -B "$out/$1" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
     -DCMAKE_BUILD_TYPE=Release >"$out/$1.log" 2>&1 && cmake --build "$out/$1" >>"$out/$1.log" 2>&1
@@ -53,6 +89,8 @@ if configure plugin "$src/examples/plugin"; then
   "$prefix/bin/peglab" --plugin "$out/plugin/libpeglab_example_plugin.so" rollout --task corner_box \
     --policy constant_push >"$out/rollout.txt" 2>&1 || fail "the installed peglab did not run the plugin's task: $(cat "$out/rollout.txt")"
   grep -q "success: true" "$out/rollout.txt" || fail "the plugin's box did not reach the corner: $(cat "$out/rollout.txt")"
+  plugin_study "$out/plugin/libpeglab_example_plugin.so"
+  plugin_policy "$out/plugin/libpeglab_example_plugin.so"
 else
   fail "the example plugin did not build against the installed package: $(tail -20 "$out/plugin.log")"
 fi

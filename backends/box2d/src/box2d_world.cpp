@@ -15,7 +15,7 @@
 // - continuous collision (time-of-impact sub-stepping of dynamic-vs-fixed contacts) is off
 //   by default, as Bullet's box-box and MuJoCo have none: from 16 substeps on it changes no
 //   outcome on the peg task's value grid, and at coarser steps it is an engine-specific
-//   cure of the coarse step that the others lack (README "Physics step"). It needs
+//   cure of the coarse step that the others lack (docs/physics-step.md). It needs
 //   corner_radius > 0: Box2D's time of impact aims at a separation inside the skin and
 //   misses impacts between sharp polygons, so that combination is refused;
 // - mass and inertia are set exactly with SetMassData rather than derived from density;
@@ -43,7 +43,7 @@ namespace {
 struct Box2dSettings {
   int velocity_iterations = 8;
   int position_iterations = 3;
-  // both chosen by the refinement study (README "Physics step"): Box2D's own defaults
+  // both chosen by the refinement study (docs/physics-step.md): Box2D's own defaults
   // are true and b2_polygonRadius
   bool continuous_collision = false;
   double corner_radius = 0.0;

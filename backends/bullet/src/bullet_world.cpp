@@ -55,7 +55,7 @@
 //   from where the contact was, the peg's PD jam converges at order 0.5 to a pose 0.1 m/rad
 //   from Box2D's and MuJoCo's (which agree to 0.006), and on the seed problem (seed 1) PI2
 //   needs 272 iterations and FD 35, where they need 174 and 24 on Box2D; with 1e-4 the jam
-//   converges at first order to theirs and they need 148 and 21 (README "Physics step").
+//   converges at first order to theirs and they need 148 and 21 (docs/physics-step.md).
 //   0 is too small: a resting face contact whose corner opens by 1e-7 m loses that point
 //   each step, and friction fails.
 //   A point counts as touching when it overlapped at the last collision test or carried

@@ -37,7 +37,7 @@
 //   needs (MuJoCo would raise it silently). The default, timeconst 0.00125 s with
 //   timeconst_steps 2, is the stiffest contact MuJoCo allows at the peg task's default
 //   step (32 substeps), held fixed for finer steps so that refining dt converges to one
-//   model (README "Physics step": MuJoCo's success set then settles from 32 substeps on,
+//   model (docs/physics-step.md: MuJoCo's success set then settles from 32 substeps on,
 //   where with 2 dt at every step it keeps stiffening towards the rigid engines' and
 //   converges no faster than they do); coarser steps than 2 dt allows get 2 dt (4
 //   substeps: 0.01 s, the seed-like step's old default). timeconst 0 ties the contact to

@@ -1,6 +1,6 @@
 #pragma once
-// pusher_box: the example of a task with more than one pushed body (README "Tasks with
-// several bodies").
+// pusher_box: the example of a task with more than one pushed body (docs/plugins.md,
+// "Tasks with several bodies").
 
 #include "peglab/core/task.hpp"
 

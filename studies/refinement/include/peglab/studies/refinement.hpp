@@ -1,5 +1,5 @@
 #pragma once
-// The refinement study (README "Physics step"): a suite's [refinement]. Episodes of an
+// The refinement study (docs/physics-step.md): a suite's [refinement]. Episodes of an
 // experiment's policy at given parameter points refined on every engine over a ladder of
 // physics steps (peglab/experiments/refine.hpp), the landscape's value grid rerun at finer
 // steps (the reference step among them), and the grid points whose outcome may be

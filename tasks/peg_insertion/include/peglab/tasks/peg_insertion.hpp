@@ -2,7 +2,7 @@
 // The seed report's task: a rectangular peg, pushed by (Fx, Fy, torque) on a
 // frictionless table (zero gravity, seen from above), must end in a slot slightly wider
 // than itself. All geometry and episode settings are task parameters (see
-// peg_insertion_params()); the defaults are DESIGN §3's, measured in README "Calibration".
+// peg_insertion_params()); the defaults are DESIGN §3's, measured in docs/task.md "Calibration".
 
 #include "peglab/core/task.hpp"
 
@@ -12,7 +12,7 @@ struct PegInsertionConfig {
   double peg_length = 4.0;  ///< [m], along the peg's x axis
   double peg_width = 1.0;   ///< [m]
   /// [kg]; 1/16 so that the seed's PD gains (K = 1, D = 0.5) damp the translation
-  /// critically (D^2 = 4 K m): see README "Calibration"
+  /// critically (D^2 = 4 K m): see docs/task.md "Calibration"
   double peg_mass = 0.0625;
   double peg_friction = 0.3;    ///< Coulomb coefficient of the peg
   double wall_friction = 0.3;   ///< Coulomb coefficient of the slot walls and floor
@@ -26,7 +26,7 @@ struct PegInsertionConfig {
   int horizon = 300;                                                     ///< control steps
   double control_period = 0.02;  ///< [s]; 300 steps = 6 s, the PD settles in about 2 s
   /// physics steps per control step: 32 (dt = 0.625 ms), chosen by the refinement study
-  /// (README "Physics step"); 4 (dt = 5 ms) is the seed-like coarse step
+  /// (docs/physics-step.md); 4 (dt = 5 ms) is the seed-like coarse step
   int substeps = 32;
   double success_distance = 0.5;  ///< goal-pose distance under which the episode succeeds
   double position_bound = 100.0;  ///< [m] divergence box for |x|, |y|

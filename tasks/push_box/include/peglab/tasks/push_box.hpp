@@ -1,5 +1,5 @@
 #pragma once
-// The smallest built-in task (README "Adding a task"): a unit box on a frictionless table,
+// The smallest built-in task (docs/plugins.md "Adding a task"): a unit box on a frictionless table,
 // pushed from the origin to x = goal_x. Its only body is the controlled one.
 
 #include "peglab/core/task.hpp"
