@@ -40,8 +40,8 @@ struct Fixture {
 
 // sum_t log N(a_t; mu_t(theta), sigma^2 I) on the learned DOFs (y, theta), up to terms free
 // of theta, with mu from the noise-free policy at theta on the rollout's own states
-double log_likelihood(const LearnablePolicy& l, const Eigen::VectorXd& theta,
-                      const Trajectory& tr, const EpisodeSpec& e, double variance) {
+double log_likelihood(const LearnablePolicy& l, const Eigen::VectorXd& theta, const Trajectory& tr,
+                      const EpisodeSpec& e, double variance) {
   auto mean = l.make(theta, true);
   mean->begin_episode(e);
   RandomStream unused(StreamKey{});
@@ -75,8 +75,8 @@ TEST_CASE("via_points_score_is_the_derivative_of_its_log_likelihood") {
     Eigen::VectorXd up = theta, down = theta;
     up[i] += h;
     down[i] -= h;
-    const double numeric = (log_likelihood(*l, up, tr, e, 0.04) -
-                            log_likelihood(*l, down, tr, e, 0.04)) / (2 * h);
+    const double numeric =
+        (log_likelihood(*l, up, tr, e, 0.04) - log_likelihood(*l, down, tr, e, 0.04)) / (2 * h);
     CHECK(s.score[i] == doctest::Approx(numeric).epsilon(1e-6));
   }
   CHECK(s.score.norm() > 1.0);  // not trivially zero

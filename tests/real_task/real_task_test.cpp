@@ -10,9 +10,10 @@
 // seed's Tables 1-2). The numbers in the comments were measured with that command
 // (Debian 12, Box2D 2.4.1, Release) at the default physics step (32 substeps); the seeds
 // 1-10 statistics are the full suite's Box2D rows (experiments/seed_reproduction.toml). The DMP
-// problem's success region is a narrow valley in (theta_y, theta_theta) (docs/task.md "Calibration"), so
-// a gradient learner's run is sensitive to everything that moves its path; the budgets leave some
-// room, and the comments give the many-seed statistics the fixed seeds were taken from.
+// problem's success region is a narrow valley in (theta_y, theta_theta) (docs/task.md
+// "Calibration"), so a gradient learner's run is sensitive to everything that moves its path; the
+// budgets leave some room, and the comments give the many-seed statistics the fixed seeds were
+// taken from.
 //
 // A diverged noise-free rollout has an infinite recorded cost, so "the cost went down"
 // cannot be satisfied by a rollout that blew up.

@@ -44,7 +44,8 @@ void FilmstripStudy::export_csv(const ResultStore& store, const std::filesystem:
 }
 
 // players/learned.html: on each engine the policy Fig. 1 draws (its own learned one), side
-// by side in one rollout player (docs/command-line.md "Watching an episode"); none when no engine learned
+// by side in one rollout player (docs/command-line.md "Watching an episode"); none when no engine
+// learned
 void FilmstripStudy::write_files(const ResultStore& store, const std::filesystem::path& out) const {
   struct Panel {
     std::string backend;
