@@ -53,13 +53,9 @@ int run_refine(const Catalog& catalog, const RefineArgs& args) {
   const EpisodeSpec& ep = task->episode();
 
   const EpisodeRunner run = [&](const std::string& backend, int substeps, double eps, int sample) {
-    std::unique_ptr<World> world = catalog.backends.at(backend).create(params.backend(backend));
-    if (eps > 0.0) {
-      world = perturbed_world(std::move(world), eps,
-                              StreamKey{args.seed, static_cast<std::uint64_t>(substeps), 1,
-                                        static_cast<std::uint64_t>(sample)});
-    }
-    RolloutRunner runner(std::move(world), *task, substeps);
+    RolloutRunner runner(ladder_world(catalog.backends.at(backend).create(params.backend(backend)),
+                                      eps, args.seed, substeps, sample),
+                         *task, substeps);
     const std::unique_ptr<Policy> policy = policy_entry.make(params.policy);
     RandomStream rng(StreamKey{args.seed, 0, 0, 0});
     StudyEpisode e;

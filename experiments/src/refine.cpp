@@ -205,6 +205,14 @@ std::unique_ptr<World> perturbed_world(std::unique_ptr<World> world, double eps,
   return std::make_unique<PerturbedWorld>(std::move(world), eps, key);
 }
 
+std::unique_ptr<World> ladder_world(std::unique_ptr<World> world, double eps, std::uint64_t stream,
+                                    int substeps, int sample) {
+  if (!(eps > 0.0)) return world;
+  return perturbed_world(std::move(world), eps,
+                         StreamKey{stream, static_cast<std::uint64_t>(substeps), 1,
+                                   static_cast<std::uint64_t>(sample)});
+}
+
 void validate_ladder(const std::vector<int>& ladder, const EpisodeSpec* episode) {
   if (ladder.size() < 2) throw InputError("refinement needs at least two physics steps");
   for (std::size_t k = 0; k < ladder.size(); ++k) {

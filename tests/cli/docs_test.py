@@ -74,7 +74,11 @@ class Checker:
         print(f"FAIL {where}: {message}")
 
     def expect_ok(self, where, argv):
-        result = self.run(argv)
+        try:
+            result = self.run(argv)
+        except subprocess.TimeoutExpired:
+            self.fail(where, f"still running after 900 s: {' '.join(argv)}")
+            return None
         if result.returncode != 0:
             self.fail(where, f"exit {result.returncode}: {' '.join(argv)}\n"
                       f"{(result.stderr or result.stdout)[-600:]}")

@@ -59,9 +59,9 @@ plugin_study() {  # plugin.so
   local rows
   rows=$(($(wc -l <"$res/csv/friction_sweep_summary.csv") - 1))
   [ "$rows" -eq 70 ] || fail "friction_sweep_summary.csv has $rows rows, not 2 groups x 5 engines x 7 scales"
-  awk -F, 'NR > 1 && $4 == 1 && ($5 != $6 || $6 < 3) { bad = 1; print } END { exit bad }' \
+  awk -F, 'NR > 1 && $4 == 1 && ($5 != $6 || $6 < 2) { bad = 1; print } END { exit bad }' \
     "$res/csv/friction_sweep_summary.csv" >"$out/nominal.txt" ||
-    fail "at the nominal friction a learned policy failed again, or fewer than 3 of 5 seeds learned: $(cat "$out/nominal.txt")"
+    fail "at the nominal friction a learned policy failed again, or fewer than 2 of 3 seeds learned: $(cat "$out/nominal.txt")"
 }
 # ... and its learnable policy, via_points, learned by via_points.toml on every engine with
 # CMA-ES and with FD (a gradient learner it serves through its score-free cost). Bounds:

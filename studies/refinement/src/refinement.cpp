@@ -193,14 +193,11 @@ Unit StepRefinementStudy::refine_unit(std::size_t index) const {
     const Eigen::VectorXd& theta = points_[index];
     const EpisodeRunner run = [&](const std::string& backend, int substeps, double eps,
                                   int sample) {
-      std::unique_ptr<World> world =
-          context_.catalog().backends.at(backend).create(base_.settings_for(backend));
-      if (eps > 0.0) {
-        world = perturbed_world(std::move(world), eps,
-                                StreamKey{index, static_cast<std::uint64_t>(substeps), 1,
-                                          static_cast<std::uint64_t>(sample)});
-      }
-      ProblemRollouts rollouts(base_, std::move(world), substeps);
+      ProblemRollouts rollouts(
+          base_,
+          ladder_world(context_.catalog().backends.at(backend).create(base_.settings_for(backend)),
+                       eps, index, substeps, sample),
+          substeps);
       rollouts.run(theta, StreamKey{0}, true);
       return StudyEpisode{rollouts.trajectory(), rollouts.succeeded()};
     };

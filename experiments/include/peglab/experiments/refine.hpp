@@ -135,6 +135,13 @@ double impact_speed(const Trajectory& trajectory);
 std::unique_ptr<World> perturbed_world(std::unique_ptr<World> world, double eps,
                                        const StreamKey& key);
 
+/// The world of one episode of a ladder (an EpisodeRunner's): `world` itself when eps is
+/// 0, else perturbed by eps from the stream {stream, substeps, 1, sample}, so that every
+/// rung and sample of a ladder draws its own start (the refine command's stream is its
+/// --seed, the refinement study's the point's index).
+std::unique_ptr<World> ladder_world(std::unique_ptr<World> world, double eps, std::uint64_t stream,
+                                    int substeps, int sample);
+
 /// The human-readable ladder tables.
 std::string describe_study(const RefinementStudy& study);
 /// One CSV row per backend and rung (header included).
