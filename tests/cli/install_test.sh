@@ -49,26 +49,38 @@ fi
 # plugin folder's suite file: its table, CSVs, report part and figure. At the nominal
 # friction (scale 1) every policy that learned must succeed again (same engine, same theta,
 # noise-free): the rerun is the learning run's own evaluation.
+# Under the sanitizers (a PEGLAB_SANITIZE build) the same file runs on Box2D and ODE only,
+# from a copy with that one line changed: DART's learning runs take minutes each under ASan
+# (its allocations, 2.8 GB for the five-engine suite) and the Release run covers all five.
+sanitized() { grep -q '^PEGLAB_SANITIZE:BOOL=ON' "$build/CMakeCache.txt"; }
+engines=(box2d bullet mujoco ode dart)
+if sanitized; then engines=(box2d ode); fi
 plugin_study() {  # plugin.so
-  local res="$out/friction_sweep"
-  "$prefix/bin/peglab" --plugin "$1" suite "$src/examples/plugin/friction_sweep_suite.toml" \
+  local res="$out/friction_sweep" suite="$src/examples/plugin/friction_sweep_suite.toml"
+  if sanitized; then
+    sed 's/^backends = .*/backends = ["box2d", "ode"]/; s#^experiment = "#experiment = "'"$src"'/examples/plugin/#' \
+      "$suite" >"$out/friction_sweep_suite.toml"
+    suite="$out/friction_sweep_suite.toml"
+  fi
+  "$prefix/bin/peglab" --plugin "$1" suite "$suite" \
     --out "$res" >"$out/friction_sweep.log" 2>&1 || { fail "the friction_sweep suite failed: $(tail -5 "$out/friction_sweep.log")"; return; }
   grep -q "^## Friction sweep" "$res/report.md" || fail "the report has no friction_sweep part"
   [ -s "$res/figures/friction_sweep.png" ] || fail "the plugin's figure friction_sweep.png was not drawn: $(tail -5 "$out/friction_sweep.log")"
   grep -q "friction_sweep.png" "$res/report.md" || fail "the report does not show friction_sweep.png"
   local rows
   rows=$(($(wc -l <"$res/csv/friction_sweep_summary.csv") - 1))
-  [ "$rows" -eq 70 ] || fail "friction_sweep_summary.csv has $rows rows, not 2 groups x 5 engines x 7 scales"
+  [ "$rows" -eq $((2 * ${#engines[@]} * 7)) ] || fail "friction_sweep_summary.csv has $rows rows, not 2 groups x ${#engines[@]} engines x 7 scales"
   awk -F, 'NR > 1 && $4 == 1 && ($5 != $6 || $6 < 2) { bad = 1; print } END { exit bad }' \
     "$res/csv/friction_sweep_summary.csv" >"$out/nominal.txt" ||
     fail "at the nominal friction a learned policy failed again, or fewer than 2 of 3 seeds learned: $(cat "$out/nominal.txt")"
 }
-# ... and its learnable policy, via_points, learned by via_points.toml on every engine with
-# CMA-ES and with FD (a gradient learner it serves through its score-free cost). Bounds:
-# examples/plugin/README.md "Learning via_points" measured seed 1 on each engine.
+# ... and its learnable policy, via_points, learned by via_points.toml on every engine
+# (Box2D and ODE under the sanitizers) with CMA-ES and with FD (a gradient learner that
+# needs only the cost). Bounds: examples/plugin/README.md "Learning via_points" measured
+# seed 1 on each engine (at most 12 iterations).
 plugin_policy() {  # plugin.so
   local backend learner iterations bound
-  for backend in box2d bullet mujoco ode dart; do
+  for backend in "${engines[@]}"; do
     for learner in cmaes fd; do
       "$prefix/bin/peglab" --plugin "$1" learn "$src/examples/plugin/via_points.toml" \
         --backend "$backend" --learner "$learner" --seed 1 --out "$out/via_${backend}_${learner}" \
