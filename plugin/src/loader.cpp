@@ -145,9 +145,10 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
   }
   if (info->address_sanitizer != PEGLAB_PLUGIN_ASAN_) {
     throw InputError(fmt::format(
-        "{}plugin '{}' was compiled {} AddressSanitizer, this peglab {} it: Eigen allocates "
-        "differently under ASan, so their matrices cannot pass between them; build both the same "
-        "way (the sanitizer flags come with peglab::plugin)",
+        "{}plugin '{}' was compiled {} AddressSanitizer, this peglab {} it: the sanitizer's "
+        "runtime and Eigen's allocation setting must be the same on both sides for their "
+        "matrices to pass between them; build both the same way (the flags come with "
+        "peglab::plugin)",
         where, canonical, info->address_sanitizer != 0 ? "with" : "without",
         PEGLAB_PLUGIN_ASAN_ != 0 ? "with" : "without"));
   }
