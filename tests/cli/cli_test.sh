@@ -183,6 +183,29 @@ for f in "$experiments"/*.toml; do
   expect_text "$out/stdout" ": ok (" "--check of $(basename "$f") says ok"
 done
 
+# One --set grammar (issue 25): task.horizon=50 is the same key in every command
+h=(--set task.horizon=50)
+expect_status 0 "rollout task.horizon" "$peglab" rollout "${h[@]}"
+expect_text "$out/stdout" "50 control steps" "rollout takes task.horizon"
+expect_status 0 "compare task.horizon" "$peglab" compare --backends box2d,mujoco "${h[@]}"
+expect_text "$out/stdout" "50 control steps" "compare takes task.horizon"
+expect_status 0 "refine task.horizon" "$peglab" refine --backends box2d --substeps 8,16 "${h[@]}"
+expect_text "$out/stdout" "50 control steps" "refine takes task.horizon"
+expect_status 0 "check-task task.horizon" "$peglab" check-task peg_insertion --backends box2d "${h[@]}"
+expect_text "$out/stdout" "50 control steps" "check-task takes task.horizon"
+expect_status 0 "render task.horizon" "$peglab" render --backends box2d --out "$out/h.html" "${h[@]}"
+expect_text "$out/h.html" '"steps":50' "render takes task.horizon"
+# learn: a cost summed over 50 steps is below the one over the default 300
+first_cost() { awk -F, 'NR == 2 { print $5 }' "$1/learn.csv"; }
+expect_status 0 "learn task.horizon" "$peglab" learn "$here/experiments/seed_dmp.toml" \
+  --set experiment.max_iterations=1 --out "$out/learn_h50" "${h[@]}"
+expect_status 0 "learn default horizon" "$peglab" learn "$here/experiments/seed_dmp.toml" \
+  --set experiment.max_iterations=1 --out "$out/learn_h300"
+awk -v a="$(first_cost "$out/learn_h50")" -v b="$(first_cost "$out/learn_h300")" 'BEGIN { exit !(a + 0 < b + 0) }' ||
+  fail "learn ignores task.horizon: theta_0 costs $(first_cost "$out/learn_h50") at 50 steps, $(first_cost "$out/learn_h300") at 300"
+expect_status 2 "a bare --set key" "$peglab" rollout --set horizon=50
+expect_text "$out/stderr" "task.horizon" "a bare key is refused with its prefixed spelling"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures CLI contract check(s) failed"
   exit 1
