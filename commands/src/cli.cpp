@@ -45,9 +45,23 @@ void add_episode_options(CLI::App& app, const EpisodeOptions& o) {
       ->capture_default_str();
 }
 
+std::vector<std::string> comma_items(const std::string& option, const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = text.find(',', begin);
+    items.push_back(text.substr(begin, end == std::string::npos ? end : end - begin));
+    if (items.back().empty()) {
+      throw CLI::ValidationError(option, "'" + text + "' has an empty item");
+    }
+    if (end == std::string::npos) return items;
+    begin = end + 1;
+  }
+}
+
 void add_backends_option(CLI::App& app, std::vector<std::string>& backends) {
-  app.add_option("--backends", backends, "comma-separated backends (default: every built backend)")
-      ->delimiter(',');
+  add_list_option(app, "--backends", backends,
+                  "comma-separated backends (default: every built backend)");
 }
 
 namespace {

@@ -52,6 +52,32 @@ void add_episode_options(CLI::App& app, const EpisodeOptions& options);
 /// --backends: comma-separated, default every built one.
 void add_backends_option(CLI::App& app, std::vector<std::string>& backends);
 
+/// The items of a comma-separated option value; an empty item ("4,,8", "4,8,") is a
+/// CLI::ValidationError naming the option (CLI11's own delimiter drops it silently).
+std::vector<std::string> comma_items(const std::string& option, const std::string& text);
+
+/// A comma-separated list option (--substeps 4,8,16, --theta 0.1,-0.2): every item
+/// converted to T or refused, empty items refused (comma_items). Ranges are the caller's.
+template <class T>
+CLI::Option* add_list_option(CLI::App& app, const std::string& name, std::vector<T>& out,
+                             const std::string& help) {
+  return app
+      .add_option_function<std::string>(
+          name,
+          [&out, name](const std::string& text) {
+            out.clear();
+            for (const std::string& item : comma_items(name, text)) {
+              T value{};
+              if (!CLI::detail::lexical_cast(item, value)) {
+                throw CLI::ConversionError("'" + item + "' in '" + text + "'", name);
+              }
+              out.push_back(value);
+            }
+          },
+          help)
+      ->type_name("LIST");
+}
+
 /// A seed is a non-negative 64-bit integer: CLI11 alone would read "-1" as 2^64 - 1.
 extern const CLI::Validator kSeedCheck;
 /// --set's help: the one grammar (peglab/experiments/settings.hpp).

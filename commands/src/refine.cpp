@@ -86,11 +86,10 @@ CommandSpec refine_command() {
             auto args = std::make_shared<RefineArgs>();
             add_episode_options(app, {&args->task, &args->policy, &args->sets, &args->seed});
             add_backends_option(app, args->backends);
-            app.add_option("--substeps", args->substeps,
-                           "comma-separated physics substeps per control step, increasing; the "
-                           "last is the reference (default 1,2,4,...,256)")
-                ->delimiter(',')
-                ->check(CLI::Range(1, kMaxSubsteps));
+            // each in [1, kMaxSubsteps] and increasing: validate_refinement, before any work
+            add_list_option(app, "--substeps", args->substeps,
+                            "comma-separated physics substeps per control step, increasing; the "
+                            "last is the reference (default 1,2,4,...,256)");
             app.add_option("--tolerance", args->tolerance,
                            "largest pose deviation [m, rad] from the finest run that counts as "
                            "converged")

@@ -120,10 +120,9 @@ CommandSpec robustness_command() {
             app.add_option("experiment", args->experiment, "experiment file with [disturbance]")
                 ->required();
             add_backends_option(app, args->backends);
-            app.add_option("--theta", args->theta,
-                           "comma-separated policy parameters (default: the file's initial "
-                           "theta), e.g. a learned theta from learn.csv")
-                ->delimiter(',');
+            add_list_option(app, "--theta", args->theta,
+                            "comma-separated policy parameters (default: the file's initial "
+                            "theta), e.g. a learned theta from learn.csv");
             app.add_option("--set", args->sets, kFileSetHelp);
             app.add_option("--out", args->out, "write the table as CSV");
             app.add_flag("--check", args->check, "check the file and options, run nothing");
