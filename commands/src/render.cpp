@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <unistd.h>
+
 #include "command.hpp"
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/player.hpp"
@@ -22,6 +24,22 @@ namespace {
 
 // render_gif.py: an installed peglab's (<prefix>/share/peglab beside <prefix>/bin), else
 // the source tree's this peglab was built from
+// --gif, checked before the episodes run (as --out is): not a folder, in a folder that
+// exists and can be written (the script writes the GIF and, beside it, its data file)
+void check_gif_path(const std::string& gif) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(gif, ec)) {
+    throw InputError("--gif '" + gif + "' is a folder; give a file name");
+  }
+  const std::filesystem::path folder = std::filesystem::absolute(gif, ec).parent_path();
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw InputError("--gif '" + gif + "': its folder '" + folder.string() + "' does not exist");
+  }
+  if (::access(folder.c_str(), W_OK) != 0) {
+    throw InputError("--gif '" + gif + "': cannot write in its folder '" + folder.string() + "'");
+  }
+}
+
 std::string gif_script() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -44,6 +62,7 @@ int run_render(const Catalog& catalog, const RenderArgs& args) {
   if (std::filesystem::is_directory(args.out, ec)) {
     throw InputError("--out '" + args.out + "' is a folder; give a file name");
   }
+  if (!args.gif.empty()) check_gif_path(args.gif);
   const std::unique_ptr<Task> task = task_entry.make(params.task);
   // opened before the episodes run, so that a bad --out costs nothing
   std::FILE* f = std::fopen(args.out.c_str(), "w");
