@@ -22,8 +22,6 @@
 namespace peglab {
 namespace {
 
-// render_gif.py: an installed peglab's (<prefix>/share/peglab beside <prefix>/bin), else
-// the source tree's this peglab was built from
 // --gif, checked before the episodes run (as --out is): not a folder, in a folder that
 // exists and can be written (the script writes the GIF and, beside it, its data file)
 void check_gif_path(const std::string& gif) {
@@ -40,6 +38,8 @@ void check_gif_path(const std::string& gif) {
   }
 }
 
+// render_gif.py: an installed peglab's (<prefix>/share/peglab beside <prefix>/bin), else
+// the source tree's this peglab was built from
 std::string gif_script() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);

@@ -4,7 +4,7 @@ with the Wilson 95% intervals peglab computed (csv/friction_sweep_summary.csv)."
 
 import os
 
-from peglab_plots import Skip, engines_of, plt, read_csv, save
+from peglab_plots import Skip, engines_of, plt, rate_axes, read_csv, save, wilson_yerr
 
 
 def success_against_scale(csv_dir, figures_dir):
@@ -27,8 +27,7 @@ def success_against_scale(csv_dir, figures_dir):
             # a small multiplicative offset per series, so that equal curves stay visible
             dodge = 1.0 + 0.012 * (i - (len(series) - 1) / 2)
             ax.errorbar([r["scale"] * dodge for r in mine], [r["rate"] for r in mine],
-                        yerr=[[r["rate"] - r["wilson_low"] for r in mine],
-                              [r["wilson_high"] - r["rate"] for r in mine]],
+                        yerr=wilson_yerr(mine),
                         fmt="o-", capsize=3, label=f"{group}, {learner}")
         ax.set_xscale("log", base=2)
         scales = sorted({r["scale"] for r in rows})
@@ -36,9 +35,7 @@ def success_against_scale(csv_dir, figures_dir):
         ax.minorticks_off()
         ax.set_title(engine)
         ax.set_xlabel("friction scale")
-        ax.axhline(0.5, color="0.6", linewidth=0.8)
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(True, color="0.9", linewidth=0.6)
+        rate_axes(ax)
         ax.legend(loc="best", fontsize=8)
     axes[0][0].set_ylabel("fraction still succeeding")
     return save(fig, figures_dir, "friction_sweep.png")

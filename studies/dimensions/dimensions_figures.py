@@ -5,7 +5,7 @@ learned DOFs, with the Wilson 95% intervals peglab computed (csv/dimensions_summ
 import os
 
 from peglab_plots import (LEARNER_ORDER, Skip, engines_of, learner_colour, learner_label,
-                          ordered, plt, read_csv, save)
+                          ordered, plt, rate_axes, read_csv, save, wilson_yerr)
 
 STYLES = ["-", "--", ":", "-."]
 SHIFT = 0.06  # in log10(p): keeps the intervals of one p apart
@@ -35,8 +35,7 @@ def learned_per_dimension(csv_dir, figures_dir):
                 continue
             offset = 10 ** ((c - (len(cases) - 1) / 2) * SHIFT / max(1, len(cases) - 1))
             ax.errorbar([r["bases"] * offset for r in mine], [r["rate"] for r in mine],
-                        yerr=[[r["rate"] - r["wilson_low"] for r in mine],
-                              [r["wilson_high"] - r["rate"] for r in mine]],
+                        yerr=wilson_yerr(mine),
                         fmt="o", capsize=3, linestyle=STYLES[dof_sets.index(dofs) % len(STYLES)],
                         color=learner_colour(learner),
                         label=f"{learner_label(learner)}, {dofs.replace('+', ', ')}")
@@ -46,9 +45,7 @@ def learned_per_dimension(csv_dir, figures_dir):
         ax.minorticks_off()
         ax.set_title(engine)
         ax.set_xlabel("basis functions per learned DOF, p")
-        ax.axhline(0.5, color="0.6", linewidth=0.8)
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(True, color="0.9", linewidth=0.6)
+        rate_axes(ax)
         ax.legend(loc="best", fontsize=7)
     axes[0][0].set_ylabel("fraction of runs that learned")
     return save(fig, figures_dir, "dimensions.png")

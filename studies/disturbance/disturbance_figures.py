@@ -5,7 +5,7 @@ learned policies per policy kind, with the Wilson 95% intervals peglab computed
 
 import os
 
-from peglab_plots import POLICY_LABEL, Skip, engines_of, plt, read_csv, save
+from peglab_plots import POLICY_LABEL, Skip, engines_of, plt, rate_axes, read_csv, save
 
 STYLES = ["o-", "s--", "^-.", "d:"]  # one per policy kind
 
@@ -38,9 +38,7 @@ def success_against_magnitude(csv_dir, figures_dir, table, what):
         ax.set_title(engine)
         ax.set_xlabel("noise σ [N]" if what == "noise" else
                       "magnitude (impulse m/s, force N)")
-        ax.axhline(0.5, color="0.6", linewidth=0.8)
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(True, color="0.9", linewidth=0.6)
+        rate_axes(ax)
         ax.legend(loc="lower left")
     axes[0][0].set_ylabel("success rate")
     return save(fig, figures_dir, f"{table}.png")

@@ -4,7 +4,7 @@ computed (csv/sensitivity_summary.csv)."""
 
 import os
 
-from peglab_plots import Skip, engines_of, plt, read_csv, save
+from peglab_plots import Skip, engines_of, plt, rate_axes, read_csv, save, wilson_yerr
 
 
 def learned_per_start(csv_dir, figures_dir):
@@ -30,16 +30,13 @@ def learned_per_start(csv_dir, figures_dir):
                            and r["learner"] == learner), key=lambda r: r["point"])
             xs = [r["point"] + (c - (len(cases) - 1) / 2) * width for r in mine]
             rate = [r["rate"] for r in mine]
-            ax.errorbar(xs, rate, yerr=[[r["rate"] - r["wilson_low"] for r in mine],
-                                        [r["wilson_high"] - r["rate"] for r in mine]],
+            ax.errorbar(xs, rate, yerr=wilson_yerr(mine),
                         fmt="o", capsize=3, label=learner if one_group else f"{group}, {learner}")
         ax.set_title(engine)
         ax.set_xticks(points)
         ax.set_xticklabels([labels[p] for p in points], rotation=30, ha="right", fontsize=8)
         ax.set_xlabel("initial θ₀")
-        ax.axhline(0.5, color="0.6", linewidth=0.8)
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(True, color="0.9", linewidth=0.6)
+        rate_axes(ax)
         ax.legend(loc="best", fontsize=8)
     axes[0][0].set_ylabel("fraction of runs that learned")
     return save(fig, figures_dir, "sensitivity.png")

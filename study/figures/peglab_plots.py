@@ -188,6 +188,19 @@ def fixed_panels(n, ax_w, ax_h, title, panel_title_lines, bottom, colorbar=False
     return fig, axes, cax
 
 
+def wilson_yerr(rows):
+    """errorbar's yerr for rows of a *_summary.csv: rate to its Wilson interval."""
+    return [[r["rate"] - r["wilson_low"] for r in rows],
+            [r["wilson_high"] - r["rate"] for r in rows]]
+
+
+def rate_axes(ax):
+    """A success-rate panel's y axis: 0 to 1 with the one-half line the verdicts use."""
+    ax.axhline(0.5, color="0.6", linewidth=0.8)
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(True, color="0.9", linewidth=0.6)
+
+
 def save(fig, figures_dir, name):
     """Write fig as figures_dir/name, close it, and return the path."""
     path = os.path.join(figures_dir, name)

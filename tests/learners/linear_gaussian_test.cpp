@@ -82,14 +82,8 @@ TEST_CASE("linear_gaussian_score_is_the_gradient_of_the_log_likelihood") {
     }
     return sum;
   };
-  for (int i = 0; i < 18; ++i) {
-    const double h = 1e-5;
-    Eigen::VectorXd up = theta, down = theta;
-    up[i] += h;
-    down[i] -= h;
-    const double numeric = (log_likelihood(up) - log_likelihood(down)) / (2 * h);
-    CHECK(score[i] == doctest::Approx(numeric).epsilon(1e-5));
-  }
+  const Eigen::VectorXd numeric = test::central_differences(log_likelihood, theta, 1e-5);
+  for (int i = 0; i < 18; ++i) CHECK(score[i] == doctest::Approx(numeric[i]).epsilon(1e-5));
   // and the sample: eq. 2-3 cost, the same score
   const RolloutSample s = linear_gaussian_sample(lg, tr, e.goal);
   CHECK(s.cost == squared_distance_cost(tr, e.goal));

@@ -4,6 +4,7 @@
 
 #include "peglab/learners/reinforce.hpp"
 #include "problems.hpp"
+#include "trajectories.hpp"
 
 namespace peglab {
 namespace {
@@ -95,14 +96,11 @@ TEST_CASE("reinforce_zero_score_denominators_give_a_zero_baseline") {
 
 TEST_CASE("linear_system_analytic_gradient_matches_central_differences_of_its_j") {
   const test::LinearSystem sys;
-  const double h = 1e-6;
   const Eigen::Vector2d g = sys.gradient(kTheta);
-  for (int i = 0; i < 2; ++i) {
-    Eigen::Vector2d up = kTheta, down = kTheta;
-    up[i] += h;
-    down[i] -= h;
-    CHECK(g[i] == doctest::Approx((sys.value(up) - sys.value(down)) / (2 * h)).epsilon(1e-6));
-  }
+  const Eigen::VectorXd numeric = test::central_differences(
+      [&](const Eigen::VectorXd& t) { return sys.value(Eigen::Vector2d(t)); },
+      Eigen::VectorXd(kTheta), 1e-6);
+  for (int i = 0; i < 2; ++i) CHECK(g[i] == doctest::Approx(numeric[i]).epsilon(1e-6));
 }
 
 TEST_CASE("reinforce_gradient_matches_the_analytic_gradient_of_a_linear_gaussian_system") {

@@ -61,15 +61,9 @@ void check_score_against_numerical_derivative(Exploration mode) {
   const Eigen::VectorXd theta = dmp_parameters(policy, kLearned);
   REQUIRE(theta.size() == 4);
   REQUIRE(s.score.size() == 4);
-  for (int i = 0; i < 4; ++i) {
-    const double h = 1e-4;
-    Eigen::VectorXd up = theta, down = theta;
-    up[i] += h;
-    down[i] -= h;
-    const double numeric =
-        (log_likelihood(c, up, tr, e) - log_likelihood(c, down, tr, e)) / (2 * h);
-    CHECK(s.score[i] == doctest::Approx(numeric).epsilon(1e-6));
-  }
+  const Eigen::VectorXd numeric = test::central_differences(
+      [&](const Eigen::VectorXd& t) { return log_likelihood(c, t, tr, e); }, theta, 1e-4);
+  for (int i = 0; i < 4; ++i) CHECK(s.score[i] == doctest::Approx(numeric[i]).epsilon(1e-6));
   CHECK(s.score.norm() > 1.0);  // not trivially zero
 }
 

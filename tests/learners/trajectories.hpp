@@ -48,4 +48,18 @@ inline Trajectory fake_rollout(Policy& policy, const EpisodeSpec& e, const Strea
   return out;
 }
 
+/// The central-difference gradient of f at x with step h: what an analytic score or
+/// gradient is checked against.
+template <class F>
+Eigen::VectorXd central_differences(const F& f, const Eigen::VectorXd& x, double h) {
+  Eigen::VectorXd gradient(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd up = x, down = x;
+    up[i] += h;
+    down[i] -= h;
+    gradient[i] = (f(up) - f(down)) / (2 * h);
+  }
+  return gradient;
+}
+
 }  // namespace peglab::test

@@ -70,15 +70,9 @@ TEST_CASE("via_points_score_is_the_derivative_of_its_log_likelihood") {
   const Trajectory tr = test::fake_rollout(*policy, e, StreamKey{3, 0, 0, 0});
   const RolloutSample s = policy->sample(tr, f.task);
   REQUIRE(s.score.size() == 4);
-  for (int i = 0; i < 4; ++i) {
-    const double h = 1e-4;
-    Eigen::VectorXd up = theta, down = theta;
-    up[i] += h;
-    down[i] -= h;
-    const double numeric =
-        (log_likelihood(*l, up, tr, e, 0.04) - log_likelihood(*l, down, tr, e, 0.04)) / (2 * h);
-    CHECK(s.score[i] == doctest::Approx(numeric).epsilon(1e-6));
-  }
+  const Eigen::VectorXd numeric = test::central_differences(
+      [&](const Eigen::VectorXd& t) { return log_likelihood(*l, t, tr, e, 0.04); }, theta, 1e-4);
+  for (int i = 0; i < 4; ++i) CHECK(s.score[i] == doctest::Approx(numeric[i]).epsilon(1e-6));
   CHECK(s.score.norm() > 1.0);  // not trivially zero
   CHECK(s.cost == doctest::Approx(squared_distance_cost(tr, e.goal)));
 }
