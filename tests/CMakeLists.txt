@@ -8,7 +8,7 @@ add_executable(peglab_unit_tests
   unit/dmp_test.cpp unit/peg_insertion_test.cpp unit/experiment_file_test.cpp
   unit/learning_problem_test.cpp unit/refine_test.cpp unit/start_state_test.cpp
   unit/task_scene_test.cpp unit/disturbance_test.cpp unit/distributed_suite_test.cpp
-  unit/report_test.cpp unit/store_test.cpp unit/stats_test.cpp)
+  unit/report_test.cpp unit/store_test.cpp unit/stats_test.cpp unit/statistics_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
   peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments peglab::study
   peglab::study_learning peglab::study_dimensions peglab::study_disturbance peglab::stats
