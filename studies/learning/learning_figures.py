@@ -1,7 +1,8 @@
-"""The learning study's figure: Fig. 5, learning curves of one learning group (median and
+"""The learning study's figures: Fig. 5, learning curves of one learning group (median and
 quartiles over seeds of the noise-free cost against rollouts, computed by peglab in
-csv/learning_curves.csv; seeds learned and the median rollouts to success from
-csv/learning_summary.csv)."""
+csv/learning_curves.csv; seeds learned and the Kaplan-Meier median rollouts to success from
+csv/learning_summary.csv), and its success curves (the fraction of seeds learned against
+rollouts with its band, csv/success_curves.csv)."""
 
 import math
 import os
@@ -51,8 +52,9 @@ def learning_curves(csv_dir, figures_dir, group):
     axes[0][0].set_ylabel("noise-free cost" + (" (log scale)" if log_y else ""))
     wrapped_title(fig, f"Fig. 5: learning with the {policy} policy (group {group}). Line: "
                   "median over seeds; band: interquartile range; runs that learned the task "
-                  "are carried forward at their final cost; dotted line: median rollouts to "
-                  "success of the runs that learned (drawn if at least half the seeds learned)")
+                  "are carried forward at their final cost; dotted line: Kaplan-Meier median "
+                  "rollouts to success over all seeds, runs that did not learn censored at "
+                  "their budget (drawn if at least half the seeds learned)")
     return save(fig, figures_dir, f"fig5_{group}.png")
 
 
@@ -73,3 +75,42 @@ def draw_learner(ax, engine, learner, rows, summary):
                     color=colour, alpha=0.22, linewidth=0)
     ax.plot(grid, [r["median"] for r in mine], drawstyle="steps-post", color=colour,
             linewidth=1.8, label=label)
+
+
+def success_curves(csv_dir, figures_dir, group):
+    """Per engine, the fraction of seeds that have learned against rollouts for each learner
+    of one learning group: 1 - the Kaplan-Meier survival (runs that did not learn are
+    censored at their last rollout) and its pointwise 95% band, as peglab computed them."""
+    rows = read_csv(os.path.join(csv_dir, "success_curves.csv"),
+                    numeric=("rollouts", "at_risk", "learned_now", "fraction_learned", "low",
+                             "high"),
+                    text=("group", "backend", "learner"))
+    rows = [r for r in rows or [] if r["group"] == group]
+    if not rows:
+        raise Skip(f"no rows of group {group} in success_curves.csv")
+    engines = engines_of(rows)
+    learners = ordered([r["learner"] for r in rows], LEARNER_ORDER)
+    fig, axes = plt.subplots(1, len(engines), figsize=(PANEL_WIDTH * len(engines), 4.4),
+                             squeeze=False, sharex=True, sharey=True, layout="constrained")
+    for ax, engine in zip(axes[0], engines):
+        for learner in learners:
+            mine = [r for r in rows if r["backend"] == engine and r["learner"] == learner]
+            if not mine:
+                continue
+            colour = learner_colour(learner)
+            grid = [r["rollouts"] for r in mine]
+            ax.fill_between(grid, [r["low"] for r in mine], [r["high"] for r in mine],
+                            step="post", color=colour, alpha=0.18, linewidth=0)
+            ax.plot(grid, [r["fraction_learned"] for r in mine], drawstyle="steps-post",
+                    color=colour, linewidth=1.8, label=learner_label(learner))
+        ax.set_title(engine)
+        ax.set_xlabel("rollouts")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlim(left=0)
+        ax.grid(True, which="major", color="0.88", linewidth=0.6)
+        ax.legend(loc="lower right", frameon=False)
+    axes[0][0].set_ylabel("fraction of seeds learned")
+    wrapped_title(fig, f"Seeds learned against rollouts (group {group}): Kaplan-Meier, runs "
+                  "that did not learn censored at their budget; band: pointwise 95% "
+                  "(Greenwood, log-log)")
+    return save(fig, figures_dir, f"success_{group}.png")

@@ -6,12 +6,14 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/stats/stats.hpp"
+#include "peglab/stats/tests.hpp"
 #include "suite_spec.hpp"
 
 namespace peglab {
@@ -40,9 +42,61 @@ void ReportWriter::figure(const std::string& file, const std::string& caption) {
   line();
 }
 
-void ReportWriter::claim(const std::string& bullet) { claims_.push_back(bullet); }
+void ReportWriter::claims(std::vector<Finding> family) {
+  decide_family(family);
+  for (Finding& f : family) findings_.push_back(std::move(f));
+}
+void ReportWriter::claim(Finding finding) { claims({std::move(finding)}); }
+void ReportWriter::headline(const std::string& markdown) { headlines_ += markdown; }
 void ReportWriter::claims_note(const std::string& text) { notes_.push_back(text); }
 void ReportWriter::after_claims(const std::string& markdown) { closing_ += markdown; }
+
+std::string p_text(double p) {
+  if (std::isnan(p)) return "–";
+  if (p < 1e-6) return "p < 1e-6";
+  return fmt::format("p = {:.3g}", p);
+}
+
+void decide_family(std::vector<Finding>& family, double alpha) {
+  std::vector<double> p_for, p_against;
+  std::vector<std::size_t> tested;  // no estimate: not a member of the family
+  for (std::size_t i = 0; i < family.size(); ++i) {
+    if (std::isnan(family[i].p_for) || std::isnan(family[i].p_against)) continue;
+    tested.push_back(i);
+    p_for.push_back(family[i].p_for);
+    p_against.push_back(family[i].p_against);
+  }
+  const std::vector<double> adj_for = holm_adjust(p_for), adj_against = holm_adjust(p_against);
+  for (Finding& f : family) f.verdict = "no estimate";
+  for (std::size_t j = 0; j < tested.size(); ++j) {
+    Finding& f = family[tested[j]];
+    f.family_size = tested.size();
+    f.p_for_adjusted = adj_for[j];
+    f.p_against_adjusted = adj_against[j];
+    f.verdict = adj_for[j] <= alpha       ? "agrees"
+                : adj_against[j] <= alpha ? "does not agree"
+                                          : "inconclusive";
+  }
+}
+
+std::string Finding::bullet() const {
+  std::string where = engine + (scope.empty() ? "" : ", " + scope);
+  std::string p;
+  if (verdict != "no estimate") {
+    p = fmt::format(" — for the claim {}, against it {}", p_text(p_for_adjusted),
+                    p_text(p_against_adjusted));
+    if (family_size > 1) {
+      p += fmt::format(" (Holm over the {} engines and groups of this claim; unadjusted {}, {})",
+                       family_size, p_text(p_for), p_text(p_against));
+    }
+  }
+  std::string r =
+      fmt::format("- **{}, {}** — {}. Test: {}{}. {}.", where, claim, verdict, test, p, effect);
+  if (!sample.empty()) r += " Sample: " + sample + ".";
+  if (!details.empty()) r += " " + details;
+  if (verdict == "inconclusive" && !to_decide.empty()) r += " To decide it: " + to_decide;
+  return r;
+}
 
 std::string median_iqr(const std::vector<double>& v) {
   if (v.empty()) return "–";
@@ -119,6 +173,31 @@ std::string appendix(const SuiteSpec& spec) {
   return r;
 }
 
+// One row per finding, the verdicts first: what a reader needs at a glance
+std::string findings_table(const std::vector<ReportWriter>& parts) {
+  std::vector<std::vector<std::string>> rows;
+  for (const ReportWriter& w : parts) {
+    for (const Finding& f : w.findings()) {
+      const bool tested = f.verdict != "no estimate";
+      rows.push_back({f.claim, f.engine + (f.scope.empty() ? "" : ", " + f.scope), f.verdict,
+                      f.effect, tested ? p_text(f.p_for_adjusted) : "–",
+                      tested ? p_text(f.p_against_adjusted) : "–", f.sample});
+    }
+  }
+  if (rows.empty()) return "";
+  std::string r = "## Findings\n\n";
+  r += fmt::format(
+      "Each claim is decided by the one-sided test stated with it under \"Claims, checked\", at "
+      "level {:g} after Holm's adjustment over the engines and groups on which the claim is "
+      "checked: *agrees* when the test for the claim rejects, *does not agree* when the test "
+      "against it does, *inconclusive* otherwise (a tie never decides); how many seeds would "
+      "decide an inconclusive one is on its line there (docs/statistics.md).\n\n",
+      kClaimAlpha);
+  r += markdown_table(
+      {"claim", "where", "verdict", "effect", "p for (Holm)", "p against (Holm)", "sample"}, rows);
+  return r + "\n";
+}
+
 std::string claims_section(const std::vector<ReportWriter>& parts) {
   std::string r = "## Claims, checked\n\n";
   std::size_t count = 0;
@@ -126,8 +205,8 @@ std::string claims_section(const std::vector<ReportWriter>& parts) {
     for (const std::string& note : w.claims_notes()) r += note + "\n\n";
   }
   for (const ReportWriter& w : parts) {
-    for (const std::string& c : w.claims()) r += c + "\n";
-    count += w.claims().size();
+    for (const Finding& f : w.findings()) r += f.bullet() + "\n";
+    count += w.findings().size();
   }
   if (count == 0) {
     r += "No study of this suite checks a claim (the seed report's are checked by its studies: "
@@ -147,6 +226,7 @@ void write_report(const SuiteSpec& spec, const ResultStore& store, const std::st
   std::string r = header(spec, inputs);
   if (!figures_note.empty()) r += "Figures were not made: " + figures_note + "\n\n";
   std::vector<ReportWriter> parts;
+  std::string body;
   for (const auto& [name, study] : spec.context->studies()) {
     ReportWriter& w = parts.emplace_back(figures_dir);
     study->report(store, w);
@@ -154,8 +234,11 @@ void write_report(const SuiteSpec& spec, const ResultStore& store, const std::st
     for (const FigureSpec& f : study->figures(store)) {
       if (w.placed().count(f.file) == 0) w.figure(f.file, f.caption);
     }
-    r += w.body();
+    body += w.body();
   }
+  r += findings_table(parts);  // the findings first, then the headlines, then the parts
+  for (const ReportWriter& w : parts) r += w.headlines();
+  r += body;
   r += claims_section(parts);
   r += appendix(spec);
   const std::string path = (fs::path(out) / "report.md").string();

@@ -73,7 +73,7 @@ struct Loaded {
     ReportWriter w((dir / "figures").string());
     study(name).report(s, w);
     std::string text = w.body();
-    for (const std::string& c : w.claims()) text += c + "\n";
+    for (const Finding& f : w.findings()) text += f.bullet() + "\n";
     return text;
   }
 };
@@ -124,12 +124,16 @@ TEST_CASE("report: the higher-dimension verdict pools DOF sets at the largest p"
   CHECK(r.find("| box2d | reinforce | x+y+theta (30) | 3/3, 120 | 3/3, 120 |") !=
         std::string::npos);
   CHECK(r.find("| box2d | pi2 | y+theta (20) | 3/3, 220 | 0/3, – |") != std::string::npos);
-  CHECK(r.find("- box2d, reinforce: at p = 10, 6/6 distinct runs learned [0.61, 1.00] — does not "
-               "agree") != std::string::npos);
-  CHECK(r.find("- box2d, pi2: at p = 10, 0/6 distinct runs learned [0.00, 0.39] — agrees") !=
+  CHECK(r.find("- box2d, reinforce: at p = 10, 6/6 distinct runs learned [Wilson 0.61, 1.00]") !=
         std::string::npos);
+  CHECK(r.find("- box2d, pi2: at p = 10, 0/6 distinct runs learned [Wilson 0.00, 0.39]") !=
+        std::string::npos);
+  // exact binomial tests against one half, 1/64 each, Holm over the two learners: 1/32
   CHECK(r.find("**box2d, reinforce, section 6: \"the methods could not learn higher-dimensional "
                "parameters\"** — does not agree") != std::string::npos);
+  CHECK(r.find("**box2d, pi2, section 6: \"the methods could not learn higher-dimensional "
+               "parameters\"** — agrees") != std::string::npos);
+  CHECK(r.find("for the claim p = 0.0312") != std::string::npos);
 }
 
 TEST_CASE("report: runs of one cell with identical results count once") {
@@ -143,8 +147,11 @@ TEST_CASE("report: runs of one cell with identical results count once") {
   const std::string r = suite.report("dimensions", *store, scratch.dir);
   CHECK(r.find("| box2d | fd | y+theta (20) | 1/1 (×3), 96 |") != std::string::npos);
   // 2 distinct runs, not 6: [0.34, 1.00] straddles one half
-  CHECK(r.find("- box2d, fd: at p = 10, 2/2 distinct runs learned [0.34, 1.00] — inconclusive") !=
+  CHECK(r.find("- box2d, fd: at p = 10, 2/2 distinct runs learned [Wilson 0.34, 1.00]") !=
         std::string::npos);
+  // 2 of 2 above one half: p = 1/4 against, which decides nothing
+  CHECK(r.find("**box2d, fd, section 6: \"the methods could not learn higher-dimensional "
+               "parameters\"** — inconclusive") != std::string::npos);
 }
 
 namespace {
@@ -227,4 +234,83 @@ TEST_CASE("report: a repeated learned policy counts once under disturbances") {
   std::ifstream summary(scratch.dir / "robustness_summary.csv");
   std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   CHECK(text.find("box2d,dmp,1,4,6,30,40,0.75,") != std::string::npos);
+}
+
+namespace {
+
+// a learning run of group "dmp": learned after `rollouts` (or not, censored there), with
+// one iteration row at its end
+void add_learning_run(ResultStore& store, const std::string& learner, int seed, bool learned,
+                      long long rollouts, const std::string& theta) {
+  const std::string key = fmt::format("learn/dmp/box2d/{}/{}", learner, seed);
+  const NamedValues who = {{"key", key},
+                           {"grp", std::string("dmp")},
+                           {"policy", std::string("dmp")},
+                           {"backend", std::string("box2d")},
+                           {"learner", learner},
+                           {"seed", static_cast<long long>(seed)}};
+  StoreRows run("learning_runs"), iteration("learning_iterations");
+  NamedValues r = who;
+  r.insert(r.end(), {{"learned", static_cast<long long>(learned)},
+                     {"rollouts_to_success", learned ? StoreValue{rollouts} : StoreValue{}},
+                     {"iterations", 10LL},
+                     {"final_noise_free_cost", 1000.0},
+                     {"theta", theta}});
+  run.add(r);
+  NamedValues i = who;
+  i.insert(i.end(), {{"iteration", 10LL},
+                     {"rollouts", rollouts},
+                     {"batch_mean_cost", 1000.0},
+                     {"noise_free_cost", 1000.0},
+                     {"success", static_cast<long long>(learned)},
+                     {"excluded", 0LL}});
+  iteration.add(i);
+  store.commit_run(key, "learning", {iteration, run});
+}
+
+struct SeedClaims : Loaded {
+  explicit SeedClaims(const fs::path& dir) : Loaded(dir, "") {
+    if (auto study = catalog.studies.at("seed_claims").load(*context)) {
+      context->add("seed_claims", std::move(study));
+    }
+  }
+};
+
+const char* kOrdering =
+    "DMP: \"REINFORCE outperformed PI² which outperformed Finite Differences\"** — ";
+
+}  // namespace
+
+TEST_CASE("report: tied learners leave the ordering claim inconclusive") {
+  Scratch scratch;
+  const SeedClaims suite(scratch.dir);
+  const auto store = suite.store(scratch.dir / "results.sqlite");
+  // every learner learns every seed after 100 rollouts; FD repeats one run
+  for (int seed = 1; seed <= 3; ++seed) {
+    add_learning_run(*store, "fd", seed, true, 100, "0.5;0");
+    add_learning_run(*store, "reinforce", seed, true, 100, fmt::format("0.{};1", seed));
+    add_learning_run(*store, "pi2", seed, true, 100, fmt::format("0.{};2", seed));
+  }
+  const std::string r = suite.report("seed_claims", *store, scratch.dir);
+  CHECK(r.find(std::string(kOrdering) + "inconclusive") != std::string::npos);
+  // the rule is on the line, and a tie decides nothing either way
+  CHECK(r.find("log-rank") != std::string::npos);
+  CHECK(r.find("for the claim p = 1, against it p = 1") != std::string::npos);
+  CHECK(r.find("FD 3 seeds (one distinct run)") != std::string::npos);
+}
+
+TEST_CASE("report: the ordering claim is decided against when the data say so") {
+  Scratch scratch;
+  const SeedClaims suite(scratch.dir);
+  const auto store = suite.store(scratch.dir / "results.sqlite");
+  // FD learns at 96 for every seed; PI² after it on all 8 seeds: the sign test against
+  // FD's constant gives 1/256 for "FD sooner", x2 (Bonferroni over the two parts) = 1/128
+  for (int seed = 1; seed <= 8; ++seed) {
+    add_learning_run(*store, "fd", seed, true, 96, "0.5;0");
+    add_learning_run(*store, "reinforce", seed, true, 100 + seed, fmt::format("0.{};1", seed));
+    add_learning_run(*store, "pi2", seed, true, 400 + seed, fmt::format("0.{};2", seed));
+  }
+  const std::string r = suite.report("seed_claims", *store, scratch.dir);
+  CHECK(r.find(std::string(kOrdering) + "does not agree") != std::string::npos);
+  CHECK(r.find("against it p = 0.00781") != std::string::npos);
 }

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <tuple>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 #include "peglab/studies/learning.hpp"
 
@@ -52,8 +54,9 @@ class FrictionSweep final : public Study {
   GroupSweep sweep_of(const LearningGroup& g, const std::vector<std::string>& params) const;
   Unit sweep_unit(const GroupSweep& s, const std::string& backend, const std::string& learner,
                   std::uint64_t seed, const ResultStore& store) const;
-  void report_case(const ResultStore& store, const std::string& group, const std::string& backend,
-                   const std::string& learner, ReportWriter& out) const;
+  Finding report_case(const ResultStore& store, const std::string& group,
+                      const std::string& backend, const std::string& learner,
+                      ReportWriter& out) const;
 
   const SuiteContext& context_;
   const LearningStudy& learning_;
@@ -217,29 +220,33 @@ void FrictionSweep::report(const ResultStore& store, ReportWriter& out) const {
       "Every policy that learned the task on its engine, run noise-free on that engine with "
       "the task's friction coefficients ({}) multiplied by each scale. Per scale: the "
       "policies that still succeed, with the Wilson 95% interval. The claim \"robust to "
-      "friction\" **agrees** when every scale's interval lies above one half, **does not "
-      "agree** when one lies below it, and is inconclusive else (or with no learned policy). "
-      "Data: `csv/friction_sweep.csv`, `csv/friction_sweep_summary.csv`.",
+      "friction\" is tested per case (verdicts under \"Findings\"): for it, every scale "
+      "succeeds more than half of the time; against it, some scale less (one-sided exact "
+      "binomial tests; intersection-union for, Bonferroni against). Data: "
+      "`csv/friction_sweep.csv`, `csv/friction_sweep_summary.csv`.",
       scaled));
   out.line();
-  out.line(fmt::format("| group | engine | learner | {} | verdict |", fmt::join(scales_, " | ")));
+  out.line(fmt::format("| group | engine | learner | {} | p for, against (unadjusted) |",
+                       fmt::join(scales_, " | ")));
   std::string rule = "|---|---|---|";
   for (std::size_t i = 0; i <= scales_.size(); ++i) rule += "---|";
   out.line(rule);
+  std::vector<Finding> family;
   for (const GroupSweep& s : sweeps_) {
     for (const std::string& backend : context_.backends()) {
       for (const std::string& learner : s.group->learners) {
-        report_case(store, s.group->name, backend, learner, out);
+        family.push_back(report_case(store, s.group->name, backend, learner, out));
       }
     }
   }
+  out.claims(std::move(family));
   out.line();
   out.figure("friction_sweep.png", "policies that still succeed against the friction scale");
 }
 
-void FrictionSweep::report_case(const ResultStore& store, const std::string& group,
-                                const std::string& backend, const std::string& learner,
-                                ReportWriter& out) const {
+Finding FrictionSweep::report_case(const ResultStore& store, const std::string& group,
+                                   const std::string& backend, const std::string& learner,
+                                   ReportWriter& out) const {
   std::map<double, std::pair<int, int>> by_scale;
   for (const auto& row : store.query(
            fmt::format("SELECT scale, sum(success), count(*) FROM friction_sweep WHERE grp = '{}' "
@@ -248,21 +255,34 @@ void FrictionSweep::report_case(const ResultStore& store, const std::string& gro
     by_scale[std::stod(row[0])] = {std::stoi(row[1]), std::stoi(row[2])};
   }
   std::string cells;
-  bool above = !by_scale.empty(), below = false;
+  std::vector<Comparison> parts;
+  int policies = 0;
   for (const double scale : scales_) {
     const auto it = by_scale.find(scale);
     const auto [k, n] = it == by_scale.end() ? std::pair<int, int>{0, 0} : it->second;
     const auto [lo, hi] = wilson_interval(k, n);
-    above = above && n > 0 && lo > 0.5;
-    below = below || (n > 0 && hi < 0.5);
+    if (n > 0) parts.push_back(compare_rate_to(k, n, 0.5));
+    policies = std::max(policies, n);
     cells += n == 0 ? " – |" : fmt::format(" {}/{} [{:.2f}, {:.2f}] |", k, n, lo, hi);
   }
-  const std::string verdict = below ? "does not agree" : above ? "agrees" : "inconclusive";
-  out.line(fmt::format("| {} | {} | {} |{} {} |", group, backend, learner, cells, verdict));
-  out.claim(
-      fmt::format("- **{}, {}, {}: the learned policies are robust to friction (×{} to ×{})** — {} "
-                  "(\"Friction sweep\").",
-                  backend, group, learner, scales_.front(), scales_.back(), verdict));
+  Finding f;
+  f.claim = fmt::format("the learned policies are robust to friction (×{} to ×{})", scales_.front(),
+                        scales_.back());
+  f.engine = backend;
+  f.scope = group + ", " + learner;
+  f.test =
+      "every scale succeeds more than half of the time (one-sided exact binomial tests, "
+      "intersection-union); against: some scale less (Bonferroni)";
+  if (!parts.empty()) {
+    const Comparison c = all_of(parts, f.test);
+    f.p_for = c.p_for;
+    f.p_against = c.p_against;
+  }
+  f.effect = "successes per scale in \"Friction sweep\"";
+  f.sample = fmt::format("{} learned policies", policies);
+  out.line(fmt::format("| {} | {} | {} |{} {}, {} |", group, backend, learner, cells,
+                       p_text(f.p_for), p_text(f.p_against)));
+  return f;
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <limits>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 #include "peglab/studies/dimensions.hpp"
 
@@ -87,10 +89,10 @@ void DimensionsStudy::report(const ResultStore& store, ReportWriter& out) const 
       "repeats one run for every seed, and repeats are not independent trials (\"×k\" "
       "says k seeds gave it). A DOF whose forcing is scaled by |s₀ − g| = 0 (x on the seed "
       "task) has weights that do nothing: they test how a learner copes with parameters that "
-      "do not matter. The claim **does not agree** on an engine and learner when at the largest "
-      "p the distinct runs of every DOF set pooled have a Wilson 95% interval above one half "
-      "(it learns at the highest dimension), **agrees** when that interval lies below one "
-      "half, and is inconclusive else. Data: `csv/dimensions.csv`, `csv/dimensions_summary.csv`.");
+      "do not matter. The claim's test (verdicts under \"Findings\"): at the largest p, the "
+      "distinct runs of every DOF set pooled learn less than half of the time (for it) or more "
+      "(against it), by the one-sided exact binomial test. Data: `csv/dimensions.csv`, "
+      "`csv/dimensions_summary.csv`.");
   out.line();
   std::vector<std::string> bases;
   for (const auto& b : store.query("SELECT DISTINCT bases FROM dimensions ORDER BY bases")) {
@@ -104,18 +106,23 @@ void DimensionsStudy::report(const ResultStore& store, ReportWriter& out) const 
   }
   out.line(header);
   out.line(rule);
-  std::vector<std::string> verdicts;
-  for (const std::string& b : context_.backends()) report_engine(store, b, bases, out, verdicts);
+  std::vector<std::string> pooled;
+  std::vector<Finding> family;
+  for (const std::string& b : context_.backends()) {
+    report_engine(store, b, bases, out, pooled, family);
+  }
   out.line();
-  for (const std::string& v : verdicts) out.line(v);
+  for (const std::string& v : pooled) out.line(v);
   out.line();
+  out.claims(std::move(family));
   const FigureSpec fig = figures(store).front();
   out.figure(fig.file, fig.caption);
 }
 
 void DimensionsStudy::report_engine(const ResultStore& store, const std::string& b,
                                     const std::vector<std::string>& bases, ReportWriter& out,
-                                    std::vector<std::string>& verdicts) const {
+                                    std::vector<std::string>& pooled_lines,
+                                    std::vector<Finding>& findings) const {
   const std::string largest = bases.empty() ? "0" : bases.back();
   for (const auto& learner_row : store.query(fmt::format(
            "SELECT DISTINCT learner FROM dimensions WHERE backend = '{}' ORDER BY learner", b))) {
@@ -142,15 +149,30 @@ void DimensionsStudy::report_engine(const ResultStore& store, const std::string&
         store,
         fmt::format("backend = '{}' AND learner = '{}' AND bases = {}", b, learner, largest));
     const auto [lo, hi] = wilson_interval(pooled.learned, pooled.runs);
-    const std::string verdict = lo > 0.5 ? "does not agree" : hi < 0.5 ? "agrees" : "inconclusive";
-    verdicts.push_back(
-        fmt::format("- {}, {}: at p = {}, {}/{} distinct runs learned [{:.2f}, {:.2f}] "
-                    "— {}",
-                    b, learner, largest, pooled.learned, pooled.runs, lo, hi, verdict));
-    out.claim(fmt::format(
-        "- **{}, {}, section 6: \"the methods could not learn higher-dimensional parameters\"** — "
-        "{} (p = {}: {}/{} distinct runs learned, \"Higher-dimensional policies\").",
-        b, learner, verdict, largest, pooled.learned, pooled.runs));
+    pooled_lines.push_back(
+        fmt::format("- {}, {}: at p = {}, {}/{} distinct runs learned [Wilson "
+                    "{:.2f}, {:.2f}]",
+                    b, learner, largest, pooled.learned, pooled.runs, lo, hi));
+    const Comparison c = reversed(compare_rate_to(pooled.learned, pooled.runs, 0.5));
+    Finding f;
+    f.claim = "section 6: \"the methods could not learn higher-dimensional parameters\"";
+    f.engine = b;
+    f.scope = learner;
+    f.test = fmt::format(
+        "at p = {} the distinct runs learn less than half of the time (one-sided exact "
+        "binomial test)",
+        largest);
+    f.p_for = pooled.runs > 0 ? c.p_for : std::numeric_limits<double>::quiet_NaN();
+    f.p_against = pooled.runs > 0 ? c.p_against : std::numeric_limits<double>::quiet_NaN();
+    f.effect = fmt::format("{}/{} distinct runs learned", pooled.learned, pooled.runs);
+    f.sample = fmt::format("{} distinct runs", pooled.runs);
+    if (c.needed > 0) {
+      f.to_decide = fmt::format(
+          "about {} distinct runs at the observed rate (power 0.8 at "
+          "level 0.05).",
+          c.needed);
+    }
+    findings.push_back(std::move(f));
   }
 }
 

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/disturbances.hpp"
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 #include "peglab/studies/disturbance.hpp"
 
@@ -95,20 +97,32 @@ std::vector<FigureSpec> DisturbanceStudy::figures(const ResultStore&) const {
 }
 
 // "very unstable": already the grid's smallest noise above zero halves success
-void DisturbanceStudy::claim_unstable(const std::string& backend, const std::string& policy,
-                                      const std::vector<PooledPoint>& points,
-                                      ReportWriter& out) const {
+std::optional<Finding> DisturbanceStudy::claim_unstable(
+    const std::string& backend, const std::string& policy,
+    const std::vector<PooledPoint>& points) const {
   const auto small = std::find_if(points.begin(), points.end(),
                                   [](const PooledPoint& p) { return p.magnitude > 0; });
-  if (small == points.end()) return;
+  if (small == points.end()) return std::nullopt;
+  const Comparison c = reversed(compare_rate_to(small->successes, small->episodes, 0.5));
+  Finding f;
+  f.claim = "section 6: \"the learned policies are very unstable\"";
+  f.engine = backend;
+  f.scope = policy + " policy";
+  f.test = fmt::format(
+      "success at the grid's smallest noise σ = {:g} N below one half (one-sided exact "
+      "binomial test on the pooled episodes)",
+      small->magnitude);
+  f.p_for = c.p_for;
+  f.p_against = c.p_against;
   const auto [lo, hi] = wilson_interval(small->successes, small->episodes);
-  const std::string verdict = hi < 0.5 ? "agrees" : lo > 0.5 ? "does not agree" : "inconclusive";
-  out.claim(fmt::format(
-      "- **{}, {} policy, section 6: \"the learned policies are very unstable\"** — {}. At the "
-      "grid's smallest noise σ = {:g} N: {}/{} [{:.2f}, {:.2f}] succeed; 50% at σ = {} (agrees "
-      "when the Wilson interval at that σ lies below one half, does not agree when above).",
-      backend, policy, verdict, small->magnitude, small->successes, small->episodes, lo, hi,
-      half_text(half_of(points))));
+  f.effect = fmt::format("{}/{} succeed [Wilson {:.2f}, {:.2f}]; 50% at σ = {}", small->successes,
+                         small->episodes, lo, hi, half_text(half_of(points)));
+  f.sample = fmt::format("{} episodes", small->episodes);
+  if (c.needed > 0) {
+    f.to_decide =
+        fmt::format("about {} episodes at the observed rate (power 0.8 at level 0.05).", c.needed);
+  }
+  return f;
 }
 
 void DisturbanceStudy::report(const ResultStore& store, ReportWriter& out) const {
@@ -131,6 +145,7 @@ void DisturbanceStudy::report(const ResultStore& store, ReportWriter& out) const
       "| engine | policy | policies (learned runs) | magnitude: successes / episodes [Wilson "
       "95%] | 50% at |");
   out.line("|---|---|---|---|---|");
+  std::vector<Finding> unstable;
   for (const std::string& b : context_.backends()) {
     for (const auto& [policy, points] : curves(store, b)) {
       std::string cells;
@@ -141,9 +156,11 @@ void DisturbanceStudy::report(const ResultStore& store, ReportWriter& out) const
       }
       out.line(fmt::format("| {} | {} | {} ({}) | {} | {} |", b, policy, points.front().policies,
                            points.front().runs, cells, half_text(half_of(points))));
-      if (noise_) claim_unstable(b, policy, points, out);
+      if (!noise_) continue;
+      if (auto f = claim_unstable(b, policy, points)) unstable.push_back(std::move(*f));
     }
   }
+  out.claims(std::move(unstable));
   out.line();
   const FigureSpec fig = figures(store).front();
   out.figure(fig.file, fig.caption);

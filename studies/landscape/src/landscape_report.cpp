@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 #include "peglab/studies/landscape.hpp"
 
@@ -256,35 +257,45 @@ void LandscapeStudy::report_arrows(const ResultStore& store, ReportWriter& out) 
   }
   out.line();
   for (const FigureSpec& f : figures(store)) out.figure(f.file, f.caption);
+  std::vector<Finding> family;
   for (const std::string& b : context_.backends()) {
     const auto stats = arrow_stats(store, load_value_grid(store, b), b);
     if (stats.empty()) continue;
-    bool never_worse_steep = true, some_better_steep = false, estimated = true;
-    std::string numbers;
+    std::vector<Comparison> parts;
+    std::string effect;
+    int arrows = 0;
+    bool estimated = true;
     for (const auto& [learner, s] : stats) {
-      if (s.steep == 0 || s.flat == 0) {  // no arrow in one part: nothing to compare
-        estimated = false;
-        numbers += fmt::format("{}{} no estimate ({} steep, {} flat arrows)",
-                               numbers.empty() ? "" : "; ", learner, s.steep, s.flat);
-        continue;
-      }
-      const double steep = static_cast<double>(s.steep_down) / s.steep;
-      const double flat = static_cast<double>(s.flat_down) / s.flat;
-      never_worse_steep = never_worse_steep && steep >= flat;
-      some_better_steep = some_better_steep || steep > flat;
-      numbers += fmt::format("{}{} {:.0f}% steep / {:.0f}% flat", numbers.empty() ? "" : "; ",
-                             learner, 100 * steep, 100 * flat);
+      // no arrow in one part: nothing to compare
+      estimated = estimated && s.steep > 0 && s.flat > 0;
+      parts.push_back(compare_rates(s.steep_down, s.steep, s.flat_down, s.flat));
+      effect += fmt::format("{}{} {}/{} steep, {}/{} flat", effect.empty() ? "" : "; ", learner,
+                            s.steep_down, s.steep, s.flat_down, s.flat);
+      arrows = std::max(arrows, s.steep + s.flat);
     }
-    out.claim(fmt::format(
-        "- **{}, Figs. 2-4: \"in the steeper areas all methods give updates in the correct "
-        "direction; they have trouble where the cost flattens\"** — {}. Downhill arrows: {}.",
-        b,
-        !estimated           ? "no estimate"
-        : !never_worse_steep ? "does not agree"
-        : some_better_steep  ? "agrees"
-                             : "no difference between steep and flat parts was measured",
-        numbers));
+    const Comparison c =
+        all_of(parts,
+               "every learner's arrows downhill more often in the steep part than in the flat part "
+               "(one-sided Fisher exact test per learner; intersection-union over the learners)");
+    Finding f;
+    f.claim =
+        "Figs. 2-4: \"in the steeper areas all methods give updates in the correct direction; "
+        "they have trouble where the cost flattens\"";
+    f.engine = b;
+    f.test = c.test;
+    f.p_for = estimated ? c.p_for : std::numeric_limits<double>::quiet_NaN();
+    f.p_against = estimated ? c.p_against : std::numeric_limits<double>::quiet_NaN();
+    f.effect = "downhill arrows: " + effect;
+    f.sample = fmt::format("{} arrows per learner", arrows);
+    if (c.needed > 0) {
+      f.to_decide = fmt::format(
+          "about {} arrows per part and learner at the observed effect "
+          "(power 0.8 at level 0.05).",
+          c.needed);
+    }
+    family.push_back(std::move(f));
   }
+  out.claims(std::move(family));
 }
 
 }  // namespace peglab

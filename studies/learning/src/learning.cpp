@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "peglab/core/errors.hpp"
 #include "peglab/experiments/settings.hpp"
@@ -174,18 +175,26 @@ std::map<std::string, RunSummary> LearningStudy::summaries(const ResultStore& st
                                                            const std::string& group,
                                                            const std::string& backend) {
   std::map<std::string, RunSummary> out;
-  for (const auto& row : store.query(
-           fmt::format("SELECT learner, learned, rollouts_to_success, final_noise_free_cost FROM "
-                       "learning_runs WHERE grp = '{}' AND backend = '{}' ORDER BY learner, seed",
-                       group, backend))) {
+  std::map<std::string, std::set<std::string>> distinct;
+  for (const auto& row : store.query(fmt::format(
+           "SELECT r.learner, r.learned, r.rollouts_to_success, r.final_noise_free_cost, "
+           "r.theta, (SELECT max(i.rollouts) FROM learning_iterations i WHERE i.key = r.key) "
+           "FROM learning_runs r WHERE r.grp = '{}' AND r.backend = '{}' ORDER BY r.learner, "
+           "r.seed",
+           group, backend))) {
     RunSummary& s = out[row[0]];
     ++s.seeds;
-    if (row[1] == "1") {
+    const bool learned = row[1] == "1";
+    if (learned) {
       ++s.learned;
       s.rollouts.push_back(number(row[2]));
     }
     s.final_costs.push_back(number(row[3]));
+    // censored at the run's last rollout: it learned, if ever, after its budget
+    s.to_success.push_back({learned ? number(row[2]) : number(row[5]), learned});
+    distinct[row[0]].insert(row[1] + "/" + row[2] + "/" + row[3] + "/" + row[4]);
   }
+  for (auto& [learner, s] : out) s.distinct_runs = static_cast<int>(distinct[learner].size());
   return out;
 }
 

@@ -10,7 +10,9 @@
 #include <tuple>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/stats/bootstrap.hpp"
 #include "peglab/stats/stats.hpp"
+#include "peglab/stats/tests.hpp"
 #include "peglab/studies/learning.hpp"
 
 namespace peglab {
@@ -70,14 +72,38 @@ void write_curves(std::FILE* f, const std::string& group, const std::string& bac
   }
 }
 
+// An end of an interval that the data do not reach is written as "inf"
+std::string km_cell(double v) { return std::isinf(v) ? "inf" : cell(v); }
+
 void write_summary(std::FILE* f, const LearningGroup& g, const std::string& backend,
                    const std::string& learner, const RunSummary& s) {
   const auto q = [&](double p) { return s.rollouts.empty() ? kNaN : quantile(s.rollouts, p); };
-  // the median rollouts to success is drawn when at least half of the seeds learned
-  const double line = 2 * s.learned >= s.seeds && s.learned > 0 ? q(0.5) : kNaN;
-  fmt::print(f, "{},{},{},{},{},{},{},{},{},{},{}\n", g.name, g.base.policy_name, backend, learner,
-             s.seeds, s.learned, cell(q(0.5)), cell(q(0.25)), cell(q(0.75)),
-             cell(s.final_costs.empty() ? kNaN : quantile(s.final_costs, 0.5)), cell(line));
+  // the success line is the Kaplan-Meier median over all seeds: drawn when at least half
+  // of them learned
+  const SurvivalMedian km = kaplan_meier_median(s.to_success);
+  fmt::print(f, "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.name, g.base.policy_name, backend,
+             learner, s.seeds, s.learned, cell(q(0.5)), cell(q(0.25)), cell(q(0.75)),
+             cell(s.final_costs.empty() ? kNaN : quantile(s.final_costs, 0.5)),
+             std::isinf(km.median) ? "" : cell(km.median), km_cell(km.median), km_cell(km.low),
+             km_cell(km.high));
+}
+
+// The fraction of seeds learned against rollouts (1 - the Kaplan-Meier survival), with
+// its pointwise band: a row at 0, one per event time, one at the last rollout of any run
+void write_success(std::FILE* f, const std::string& group, const std::string& backend,
+                   const std::string& learner, const RunSummary& s) {
+  const auto row = [&](double t, int at_risk, int events, double surv, double lo, double hi) {
+    fmt::print(f, "{},{},{},{},{},{},{},{},{}\n", group, backend, learner, t, at_risk, events,
+               1 - surv, 1 - hi, 1 - lo);
+  };
+  row(0, s.seeds, 0, 1, 1, 1);
+  double last = 0, surv = 1, lo = 1, hi = 1;
+  for (const SurvivalObservation& o : s.to_success) last = std::max(last, o.time);
+  for (const SurvivalStep& step : kaplan_meier(s.to_success)) {
+    row(step.time, step.at_risk, step.events, step.survival, step.low, step.high);
+    surv = step.survival, lo = step.low, hi = step.high;
+  }
+  row(last, 0, 0, surv, lo, hi);
 }
 
 std::FILE* open_csv(const std::filesystem::path& path, const char* header) {
@@ -91,7 +117,111 @@ void close_csv(std::FILE* f, const std::filesystem::path& path) {
   if (std::fclose(f) != 0) throw RunError("cannot write '" + path.string() + "'");
 }
 
+constexpr int kResamples = 2000;             // percentile intervals steady to about 0.01
+constexpr std::uint64_t kBootstrapSeed = 1;  // fixed: the same report on any machine
+
+// Per engine, each run's final noise-free cost over its initial one (lower is better; a
+// ratio, so engines whose costs differ in scale pool), for one learner of a group
+std::vector<std::vector<double>> normalised_costs(const ResultStore& store,
+                                                  const std::string& group,
+                                                  const std::vector<std::string>& backends,
+                                                  const std::string& learner) {
+  std::vector<std::vector<double>> strata;
+  for (const std::string& b : backends) {
+    std::vector<double>& runs = strata.emplace_back();
+    for (const auto& row : store.query(fmt::format(
+             "SELECT r.final_noise_free_cost, i.noise_free_cost FROM learning_runs r JOIN "
+             "learning_iterations i ON i.key = r.key AND i.iteration = 0 WHERE r.grp = '{}' AND "
+             "r.backend = '{}' AND r.learner = '{}' ORDER BY r.seed",
+             group, b, learner))) {
+      const double final_cost = number(row[0]), initial = number(row[1]);
+      // a diverged run (no cost) ends worst
+      runs.push_back(std::isnan(final_cost) || !(initial > 0)
+                         ? std::numeric_limits<double>::infinity()
+                         : final_cost / initial);
+    }
+  }
+  return strata;
+}
+
+struct Aggregate {
+  std::string learner, other;  ///< other empty: the learner's IQM
+  BootstrapInterval value;
+};
+
+// rliable's aggregates over engines and seeds: each learner's IQM of the normalised final
+// cost, and for each pair the probability that a run of one ends lower than a run of the
+// other on the same engine (averaged over engines), with stratified bootstrap intervals
+std::vector<Aggregate> aggregates(const ResultStore& store, const LearningGroup& g,
+                                  const std::vector<std::string>& backends) {
+  std::vector<Aggregate> out;
+  std::map<std::string, std::vector<std::vector<double>>> by_learner;
+  for (const std::string& l : g.learners) {
+    by_learner[l] = normalised_costs(store, g.name, backends, l);
+    if (by_learner[l].empty() || by_learner[l].front().empty()) continue;
+    out.push_back({l, "",
+                   stratified_bootstrap(by_learner[l], pooled_interquartile_mean, kResamples,
+                                        kBootstrapSeed)});
+  }
+  const auto improvement = [](const std::vector<std::vector<double>>& strata) {
+    double sum = 0;  // strata: engine 1's learner a, engine 1's learner b, engine 2's a, ...
+    for (std::size_t e = 0; e + 1 < strata.size(); e += 2) {
+      sum += probability_of_improvement(strata[e], strata[e + 1]);
+    }
+    return sum / static_cast<double>(strata.size() / 2);
+  };
+  for (std::size_t a = 0; a < g.learners.size(); ++a) {
+    for (std::size_t b = a + 1; b < g.learners.size(); ++b) {
+      const auto& sa = by_learner[g.learners[a]];
+      const auto& sb = by_learner[g.learners[b]];
+      std::vector<std::vector<double>> strata;
+      bool complete = true;
+      for (std::size_t e = 0; e < sa.size(); ++e) {
+        complete = complete && !sa[e].empty() && !sb[e].empty();
+        strata.push_back(sa[e]);
+        strata.push_back(sb[e]);
+      }
+      if (!complete || strata.empty()) continue;
+      out.push_back({g.learners[a], g.learners[b],
+                     stratified_bootstrap(strata, improvement, kResamples, kBootstrapSeed)});
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string km_text(const SurvivalMedian& m) {
+  const auto one = [](double v) {
+    return std::isinf(v) ? std::string("∞") : fmt::format("{:.0f}", v);
+  };
+  return fmt::format("{} [{}, {}]", one(m.median), one(m.low), one(m.high));
+}
+
+void LearningStudy::report_aggregates(const ResultStore& store, const LearningGroup& g,
+                                      ReportWriter& out) const {
+  const std::vector<Aggregate> all = aggregates(store, g, context_.backends());
+  if (all.empty()) return;
+  std::string iqm, pairs;
+  for (const Aggregate& a : all) {
+    const std::string text =
+        fmt::format("{:.3g} [{:.3g}, {:.3g}]", a.value.estimate, a.value.low, a.value.high);
+    if (a.other.empty()) {
+      iqm += fmt::format("{}{} {}", iqm.empty() ? "" : "; ", a.learner, text);
+    } else {
+      pairs +=
+          fmt::format("{}{} below {}: {}", pairs.empty() ? "" : "; ", a.learner, a.other, text);
+    }
+  }
+  out.line(fmt::format(
+      "Over engines and seeds (Agarwal et al. 2021): the interquartile mean of each run's final "
+      "noise-free cost over its initial one, {}; the probability that a run of one learner ends "
+      "at a lower cost than a run of the other on the same engine, averaged over engines, {}. "
+      "In brackets: 95% stratified bootstrap intervals (engines as strata, {} resamples; "
+      "`csv/learning_aggregates.csv`).",
+      iqm, pairs.empty() ? "–" : pairs, kResamples));
+  out.line();
+}
 
 void LearningStudy::export_csv(const ResultStore& store, const std::filesystem::path& csv) const {
   store.export_csv(
@@ -107,15 +237,28 @@ void LearningStudy::export_csv(const ResultStore& store, const std::filesystem::
       (csv / "learning_runs.csv").string());
   std::FILE* summary = open_csv(csv / "learning_summary.csv",
                                 "group,policy,backend,learner,seeds,learned,rollouts_median,"
-                                "rollouts_q25,rollouts_q75,final_cost_median,success_line");
+                                "rollouts_q25,rollouts_q75,final_cost_median,success_line,"
+                                "km_median,km_low,km_high");
   std::FILE* curves =
       open_csv(csv / "learning_curves.csv", "group,backend,learner,rollouts,runs,q25,median,q75");
+  std::FILE* aggregate =
+      open_csv(csv / "learning_aggregates.csv", "group,learner,other,statistic,estimate,low,high");
+  std::FILE* success = open_csv(csv / "success_curves.csv",
+                                "group,backend,learner,rollouts,at_risk,learned_now,"
+                                "fraction_learned,low,high");
   for (const LearningGroup& g : groups_) {
     for (const std::string& b : context_.backends()) {
       const auto sums = summaries(store, g.name, b);
       for (const std::string& l : g.learners) {
-        if (sums.count(l)) write_summary(summary, g, b, l, sums.at(l));
+        if (sums.count(l) == 0) continue;
+        write_summary(summary, g, b, l, sums.at(l));
+        write_success(success, g.name, b, l, sums.at(l));
       }
+    }
+    for (const Aggregate& a : aggregates(store, g, context_.backends())) {
+      fmt::print(aggregate, "{},{},{},{},{},{},{}\n", g.name, a.learner, a.other,
+                 a.other.empty() ? "iqm_normalised_final_cost" : "probability_of_lower_cost",
+                 cell(a.value.estimate), cell(a.value.low), cell(a.value.high));
     }
     for (const auto& [which, runs] : curves_of(store, g.name)) {
       write_curves(curves, g.name, which.first, which.second, runs);
@@ -123,6 +266,8 @@ void LearningStudy::export_csv(const ResultStore& store, const std::filesystem::
   }
   close_csv(summary, csv / "learning_summary.csv");
   close_csv(curves, csv / "learning_curves.csv");
+  close_csv(success, csv / "success_curves.csv");
+  close_csv(aggregate, csv / "learning_aggregates.csv");
 }
 
 std::vector<FigureSpec> LearningStudy::figures(const ResultStore&) const {
@@ -133,6 +278,12 @@ std::vector<FigureSpec> LearningStudy::figures(const ResultStore&) const {
                    {g.name},
                    fmt::format("Fig. 5: learning curves of group {} ({} policy)", g.name,
                                g.base.policy_name)});
+    out.push_back({"success_" + g.name + ".png",
+                   "success_curves",
+                   {g.name},
+                   fmt::format("seeds learned against rollouts, group {} (Kaplan-Meier, runs "
+                               "that did not learn censored at their budget; 95% band)",
+                               g.name)});
   }
   return out;
 }
@@ -144,27 +295,38 @@ void LearningStudy::report(const ResultStore& store, ReportWriter& out) const {
     out.line();
     out.line(
         fmt::format("Success: seeds whose noise-free rollout passed the success test of task "
-                    "`{}` within the budget. Rollouts: batch rollouts to success over the "
-                    "learned seeds, median [quartiles]. Final cost: noise-free cost at the end "
-                    "of each run, median over all seeds. Data: `csv/learning_runs.csv`, "
-                    "`csv/learning_iterations.csv`, `csv/learning_summary.csv`.",
+                    "`{}` within the budget. Rollouts to success: the Kaplan-Meier median over "
+                    "all seeds (a run that did not learn is censored at its last rollout, so "
+                    "it counts) with its 95% interval (Brookmeyer-Crowley; ∞: not reached "
+                    "within the budget), and the median [quartiles] over the learned seeds. "
+                    "Final cost: noise-free cost at the end of each run, median over all seeds. "
+                    "Distinct: runs that differ (a noise-free learner repeats one run for "
+                    "every seed). Data: `csv/learning_runs.csv`, `csv/learning_iterations.csv`, "
+                    "`csv/learning_summary.csv`, `csv/success_curves.csv`.",
                     g.base.task_name));
     out.line();
-    out.line("| engine | learner | success | rollouts to success | final cost |");
-    out.line("|---|---|---|---|---|");
+    out.line(
+        "| engine | learner | success | distinct runs | rollouts to success, Kaplan-Meier "
+        "median [95%] | of the learned seeds | final cost |");
+    out.line("|---|---|---|---|---|---|---|");
     for (const std::string& b : context_.backends()) {
       const auto sums = summaries(store, g.name, b);
       for (const std::string& l : g.learners) {
         const auto it = sums.find(l);
         if (it == sums.end()) continue;
         const RunSummary& s = it->second;
-        out.line(fmt::format("| {} | {} | {}/{} | {} | {:.4g} |", b, l, s.learned, s.seeds,
+        out.line(fmt::format("| {} | {} | {}/{} | {} | {} | {} | {:.4g} |", b, l, s.learned,
+                             s.seeds, s.distinct_runs, km_text(kaplan_meier_median(s.to_success)),
                              median_iqr(s.rollouts), quantile(s.final_costs, 0.5)));
       }
     }
     out.line();
-    const FigureSpec fig = figures(store)[static_cast<std::size_t>(&g - groups_.data())];
-    out.figure(fig.file, fig.caption);
+    report_aggregates(store, g, out);
+    const auto index = static_cast<std::size_t>(&g - groups_.data());
+    for (std::size_t k : {2 * index, 2 * index + 1}) {
+      const FigureSpec fig = figures(store)[k];
+      out.figure(fig.file, fig.caption);
+    }
   }
 }
 

@@ -201,6 +201,7 @@ void StepRefinementStudy::report(const ResultStore& store, ReportWriter& out) co
       production, period / production, reference_substeps_, period / reference_substeps_, ladder,
       settings_.tolerance, settings_.perturbation, settings_.samples));
   out.line();
+  headline(store, out);
   if (!points_.empty()) {
     report_points(store, out);
     report_pairs(store, out);
@@ -215,6 +216,38 @@ void StepRefinementStudy::report(const ResultStore& store, ReportWriter& out) co
     report_warnings(store, out);
     report_probes(store, out);
   }
+}
+
+// The discretisation verdict in two lines, right after the findings: whether the
+// experiment's step is converged on each engine's refined points and how much of each
+// engine's value grid changes at the reference step
+void StepRefinementStudy::headline(const ResultStore& store, ReportWriter& out) const {
+  const int production = production_substeps();
+  std::map<std::string, int> slower, settled, unsettled;  // engine -> points
+  for (const auto& row : store.query(
+           "SELECT backend, verdict, converged_substeps FROM refinement WHERE substeps = (SELECT "
+           "MAX(substeps) FROM refinement)")) {
+    if (row[1] == "converged") ++(std::stoi(row[2]) <= production ? settled : slower)[row[0]];
+    if (row[1] == "not converged") ++unsettled[row[0]];
+  }
+  std::string engines;
+  for (const std::string& b : context_.backends()) {
+    std::string text = fmt::format("{}: {} point(s) converged at or before {} substeps", b,
+                                   settled[b], production);
+    if (slower[b] > 0) text += fmt::format(", {} only at a finer step", slower[b]);
+    if (unsettled[b] > 0) text += fmt::format(", {} not within the ladder", unsettled[b]);
+    if (landscape() != nullptr && !load_value_grid(store, b, "reference").success.empty()) {
+      text += "; value grid's own overlap with the reference step " +
+              overlap_text(overlap(load_value_grid(store, b, "production"),
+                                   load_value_grid(store, b, "reference")));
+    }
+    engines += (engines.empty() ? "" : "; ") + text;
+  }
+  if (points_.empty() && landscape() == nullptr) return;
+  out.headline(fmt::format(
+      "**Discretisation** (the experiment's step, {} substeps, against the refinement "
+      "ladder and the reference step of {} substeps; \"Discretisation\" below): {}.\n\n",
+      production, reference_substeps_, engines));
 }
 
 void StepRefinementStudy::report_points(const ResultStore& store, ReportWriter& out) const {

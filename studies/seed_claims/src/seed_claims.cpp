@@ -7,6 +7,7 @@
 #include <map>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 #include "peglab/studies/disturbance.hpp"
 #include "peglab/studies/landscape.hpp"
@@ -22,24 +23,52 @@ constexpr const char* kLinear = "linear_gaussian";
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct Claim {
-  std::string group, engine, claim, verdict, numbers;
-};
-
-// A learner's rank score: more seeds learned first, then fewer rollouts to success
-std::pair<double, double> rank_key(const RunSummary& s) {
-  const double rate = s.seeds ? static_cast<double>(s.learned) / s.seeds : 0.0;
-  const double median =
-      s.rollouts.empty() ? std::numeric_limits<double>::infinity() : quantile(s.rollouts, 0.5);
-  return {-rate, median};
+const std::map<std::string, std::string> kLabel = {
+    {"fd", "FD"}, {"reinforce", "REINFORCE"}, {"pi2", "PI²"}};
+std::string label(const std::string& learner) {
+  const auto it = kLabel.find(learner);
+  return it == kLabel.end() ? learner : it->second;
 }
 
-std::string rate_text(const RunSummary& s) { return fmt::format("{}/{}", s.learned, s.seeds); }
+std::string group_scope(const LearningGroup& g) {
+  return fmt::format("group {} ({} substeps)", g.name, g.base.task->episode().substeps);
+}
 
-// Median over seeds of the noise-free cost after at most `budget` rollouts (a run that
-// stopped earlier, having learned, keeps its final cost)
-double median_cost_at(const ResultStore& store, const std::string& group,
-                      const std::string& backend, const std::string& learner, long budget) {
+bool repeats(const RunSummary& s) { return s.distinct_runs == 1 && s.seeds > 1; }
+
+std::string seeds_text(const RunSummary& s) {
+  return fmt::format("{} seeds{}", s.seeds, repeats(s) ? " (one distinct run)" : "");
+}
+
+// "N seeds per learner would decide it at the observed effect" (power 0.8, level 0.05)
+std::string needed_text(const Comparison& c, const std::string& unit) {
+  if (c.needed == 0) return "no number of " + unit + " decides it: the observed effect is nil.";
+  if (c.needed < 0) return "";
+  return fmt::format(
+      "about {} {} per learner at the observed effect (power 0.8 at level 0.05 for each "
+      "test, before the adjustment over the family).",
+      c.needed, unit);
+}
+
+Finding finding_of(const Comparison& c, std::string claim, std::string engine, std::string scope,
+                   std::string effect, std::string sample, const std::string& unit) {
+  Finding f;
+  f.claim = std::move(claim);
+  f.engine = std::move(engine);
+  f.scope = std::move(scope);
+  f.test = c.test;
+  f.p_for = c.p_for;
+  f.p_against = c.p_against;
+  f.effect = std::move(effect);
+  f.sample = std::move(sample);
+  f.to_decide = needed_text(c, unit);
+  return f;
+}
+
+// Each run's noise-free cost after at most `budget` rollouts (a run that stopped earlier,
+// having learned, keeps its final cost), by seed
+std::vector<double> costs_at(const ResultStore& store, const std::string& group,
+                             const std::string& backend, const std::string& learner, long budget) {
   std::map<std::string, double> cost_by_seed;
   for (const auto& row : store.query(fmt::format(
            "SELECT seed, rollouts, noise_free_cost FROM learning_iterations WHERE grp = '{}' AND "
@@ -50,60 +79,75 @@ double median_cost_at(const ResultStore& store, const std::string& group,
     }
   }
   std::vector<double> costs;
-  for (const auto& [seed, cost] : cost_by_seed) costs.push_back(cost);
-  return costs.empty() ? kNaN : quantile(costs, 0.5);
+  for (const auto& [seed, cost] : cost_by_seed) {
+    if (!std::isnan(cost)) costs.push_back(cost);
+  }
+  return costs;
 }
 
-void dmp_claims(const ResultStore& store, const LearningGroup& g, const std::string& b,
-                const std::map<std::string, RunSummary>& sums, std::vector<Claim>& claims) {
-  const auto& fd = sums.at("fd");
-  const auto& re = sums.at("reinforce");
-  const auto& pi = sums.at("pi2");
-  const bool agree = rank_key(re) < rank_key(pi) && rank_key(pi) < rank_key(fd);
-  claims.push_back(
-      {g.name, b, "DMP: \"REINFORCE outperformed PI² which outperformed Finite Differences\"",
-       agree ? "agrees" : "does not agree",
-       fmt::format("Seeds learned: REINFORCE {}, PI² {}, FD {}; rollouts to success (median "
-                   "[quartiles]): REINFORCE {}, PI² {}, FD {}.",
-                   rate_text(re), rate_text(pi), rate_text(fd), median_iqr(re.rollouts),
-                   median_iqr(pi.rollouts), median_iqr(fd.rollouts))});
-  const long budget = 50;
-  const double c_re = median_cost_at(store, g.name, b, "reinforce", budget);
-  const double c_pi = median_cost_at(store, g.name, b, "pi2", budget);
-  const double c_fd = median_cost_at(store, g.name, b, "fd", budget);
-  const bool estimated = !std::isnan(c_re) && !std::isnan(c_pi) && !std::isnan(c_fd);
-  claims.push_back({g.name, b, "DMP: \"REINFORCE converges on a small cost quickly\"",
-                    !estimated                   ? "no estimate"
-                    : c_re < c_pi && c_re < c_fd ? "agrees"
-                                                 : "does not agree",
-                    fmt::format("Median noise-free cost after {} rollouts: REINFORCE "
-                                "{:.4g}, PI² {:.4g}, FD {:.4g}.",
-                                budget, c_re, c_pi, c_fd)});
+std::string time_text(const std::string& learner, const RunSummary& s) {
+  return fmt::format("{} {}/{}, {}", label(learner), s.learned, s.seeds,
+                     km_text(kaplan_meier_median(s.to_success)));
 }
 
-void linear_claims(const ResultStore& store, const LearningGroup& g, const std::string& b,
-                   const std::map<std::string, RunSummary>& sums, std::vector<Claim>& claims) {
-  const auto& fd = sums.at("fd");
-  const auto& re = sums.at("reinforce");
-  const long budget = 25;
-  const double c_re = median_cost_at(store, g.name, b, "reinforce", budget);
-  const double c_fd = median_cost_at(store, g.name, b, "fd", budget);
-  claims.push_back(
-      {g.name, b, "linear policy: \"REINFORCE is able to find a low cost region quicker\" than FD",
-       std::isnan(c_re) || std::isnan(c_fd) ? "no estimate"
-       : c_re < c_fd                        ? "agrees"
-                                            : "does not agree",
-       fmt::format("Median noise-free cost after {} rollouts: REINFORCE {:.4g}, FD {:.4g}. "
-                   "Seeds learned: REINFORCE {} (rollouts {}), FD {} (rollouts {}); the seed "
-                   "saw FD learn first in its one run and called it not significant.",
-                   budget, c_re, c_fd, rate_text(re), median_iqr(re.rollouts), rate_text(fd),
-                   median_iqr(fd.rollouts))});
+// "REINFORCE outperformed PI² which outperformed FD": rollouts to success with censoring
+Finding ordering_claim(const LearningGroup& g, const std::string& b,
+                       const std::map<std::string, RunSummary>& sums) {
+  const RunSummary &fd = sums.at("fd"), &re = sums.at("reinforce"), &pi = sums.at("pi2");
+  const Comparison c = all_of(
+      {compare_times(re.to_success, repeats(re), pi.to_success, repeats(pi)),
+       compare_times(pi.to_success, repeats(pi), fd.to_success, repeats(fd))},
+      "REINFORCE sooner than PI² and PI² sooner than FD, both (intersection-union: the larger "
+      "p; against: either reversed, Bonferroni), each by the one-sided log-rank test of "
+      "rollouts to success with runs that did not learn censored at the budget, or the sign "
+      "test against a learner that repeats one run");
+  Finding f = finding_of(
+      c, "DMP: \"REINFORCE outperformed PI² which outperformed Finite Differences\"", b,
+      group_scope(g),
+      fmt::format("learned, Kaplan-Meier median rollouts [95%]: {}; {}; {}",
+                  time_text("reinforce", re), time_text("pi2", pi), time_text("fd", fd)),
+      fmt::format("REINFORCE {}, PI² {}, FD {}", seeds_text(re), seeds_text(pi), seeds_text(fd)),
+      "seeds");
+  return f;
+}
+
+std::string costs_text(const std::string& learner, const std::vector<double>& costs) {
+  return fmt::format("{} {:.4g}", label(learner), costs.empty() ? kNaN : quantile(costs, 0.5));
+}
+
+// One learner's costs after `budget` rollouts lower than each of the others'
+Finding cost_claim(const ResultStore& store, const LearningGroup& g, const std::string& b,
+                   const std::map<std::string, RunSummary>& sums,
+                   const std::vector<std::string>& others, long budget, std::string claim) {
+  const std::vector<double> mine = costs_at(store, g.name, b, "reinforce", budget);
+  std::vector<Comparison> parts;
+  std::string effect = costs_text("reinforce", mine);
+  std::string sample = "REINFORCE " + seeds_text(sums.at("reinforce"));
+  bool estimated = !mine.empty();
+  for (const std::string& o : others) {
+    const std::vector<double> theirs = costs_at(store, g.name, b, o, budget);
+    estimated = estimated && !theirs.empty();
+    parts.push_back(
+        compare_values(mine, repeats(sums.at("reinforce")), theirs, repeats(sums.at(o))));
+    effect += ", " + costs_text(o, theirs);
+    sample += ", " + label(o) + " " + seeds_text(sums.at(o));
+  }
+  const Comparison c = all_of(
+      parts, fmt::format("REINFORCE's noise-free cost after {} rollouts lower than {} (each by "
+                         "the one-sided Mann-Whitney U test over seeds, or the sign test against "
+                         "a learner that repeats one run; intersection-union over them)",
+                         budget, others.size() == 1 ? label(others[0]) + "'s" : "each other's"));
+  Finding f =
+      finding_of(c, std::move(claim), b, group_scope(g),
+                 fmt::format("median cost after {} rollouts: {}", budget, effect), sample, "seeds");
+  if (!estimated) f.p_for = f.p_against = kNaN;
+  return f;
 }
 
 // Which conclusions survive a change of the physics step: for groups that learn from the
 // same experiment file with the same policy at different steps, each claim in both
 std::string claims_across_steps(const std::vector<LearningGroup>& groups,
-                                const std::vector<Claim>& claims) {
+                                const std::vector<std::pair<std::string, Finding>>& claims) {
   std::string out;
   for (std::size_t a = 0; a < groups.size(); ++a) {
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
@@ -116,10 +160,10 @@ std::string claims_across_steps(const std::vector<LearningGroup>& groups,
       }
       std::string rows;
       int same = 0, differ = 0;
-      for (const Claim& ca : claims) {
-        if (ca.group != ga.name) continue;
-        for (const Claim& cb : claims) {
-          if (cb.group != gb.name || cb.engine != ca.engine || cb.claim != ca.claim) continue;
+      for (const auto& [group_a, ca] : claims) {
+        if (group_a != ga.name) continue;
+        for (const auto& [group_b, cb] : claims) {
+          if (group_b != gb.name || cb.engine != ca.engine || cb.claim != ca.claim) continue;
           const bool kept = ca.verdict == cb.verdict;
           (kept ? same : differ) += 1;
           rows +=
@@ -132,7 +176,8 @@ std::string claims_across_steps(const std::vector<LearningGroup>& groups,
       out += fmt::format(
           "Which of these conclusions survive a change of the physics step: group `{}` ({} "
           "substeps, dt {:.3g} s) against group `{}` ({} substeps, dt {:.3g} s), same experiment "
-          "file; {} verdict(s) the same at both steps, {} that depend on the step.\n\n",
+          "file; {} verdict(s) the same at both steps, {} that differ (an inconclusive verdict "
+          "at one step and a decided one at the other counts as differing).\n\n",
           ga.name, sa, period / std::max(1, sa), gb.name, sb, period / std::max(1, sb), same,
           differ);
       out += fmt::format("| engine | claim | {} ({}) | {} ({}) | |\n|---|---|---|---|---|\n",
@@ -143,62 +188,74 @@ std::string claims_across_steps(const std::vector<LearningGroup>& groups,
   return out;
 }
 
-// Fig. 4: "PI² has the noisiest updates": the learner with the fewest downhill arrows
-void arrow_claims(const ResultStore& store, const SuiteContext& context, ReportWriter& out) {
-  if (context.find<LandscapeStudy>("landscape") == nullptr) return;
+std::string arrows_text(const std::string& learner, const ArrowStats& s) {
+  return fmt::format("{} {}/{}", label(learner), s.steep_down + s.flat_down, s.steep + s.flat);
+}
+
+// Fig. 4: "PI² has the noisiest updates": PI²'s arrows point downhill less often than each
+// other learner's
+std::vector<Finding> arrow_claims(const ResultStore& store, const SuiteContext& context) {
+  std::vector<Finding> family;
+  if (context.find<LandscapeStudy>("landscape") == nullptr) return family;
   for (const std::string& b : context.backends()) {
     const auto stats = arrow_stats(store, load_value_grid(store, b), b);
-    if (stats.empty() || stats.count("pi2") == 0) continue;
-    std::string noisiest;
-    double worst = 2.0;
+    if (stats.count("pi2") == 0 || stats.size() < 2) continue;
+    const ArrowStats& pi = stats.at("pi2");
+    std::vector<Comparison> parts;
+    std::string effect = "downhill arrows: " + arrows_text("pi2", pi);
     for (const auto& [learner, s] : stats) {
-      if (s.steep == 0 || s.flat == 0) continue;  // no arrow in one part: no estimate
-      if (s.down_fraction() < worst) {
-        worst = s.down_fraction();
-        noisiest = learner;
-      }
+      if (learner == "pi2") continue;
+      parts.push_back(compare_rates(s.steep_down + s.flat_down, s.steep + s.flat,
+                                    pi.steep_down + pi.flat_down, pi.steep + pi.flat));
+      effect += ", " + arrows_text(learner, s);
     }
-    out.claim(fmt::format(
-        "- **{}, Fig. 4: \"PI² has the noisiest updates\"** — {}: the learner with the fewest "
-        "downhill arrows is {}.",
-        b,
-        noisiest.empty()    ? "no estimate"
-        : noisiest == "pi2" ? "agrees"
-                            : "does not agree",
-        noisiest.empty() ? "–" : noisiest));
+    const Comparison c = all_of(
+        parts,
+        "PI²'s arrows downhill less often than each other learner's (one-sided Fisher exact "
+        "test on the arrows of the value grid, steep and flat parts pooled; intersection-union "
+        "over the other learners)");
+    family.push_back(finding_of(c, "Fig. 4: \"PI² has the noisiest updates\"", b, "", effect,
+                                fmt::format("{} arrows per learner", pi.steep + pi.flat),
+                                "arrows"));
   }
+  return family;
 }
 
 // Section 6: "the linear stochastic policy is much better suited for the task ... no matter
-// what outside forces interact with the system": separated Wilson intervals at some
-// magnitude, in one direction only
-void robustness_claims(const ResultStore& store, const SuiteContext& context, ReportWriter& out) {
-  for (const char* table : {"robustness", "stability"}) {
-    const auto* study = context.find<DisturbanceStudy>(table);
-    if (study == nullptr) continue;
-    for (const std::string& b : context.backends()) {
-      const auto curves = study->curves(store, b);
-      if (curves.count(kDmp) == 0 || curves.count(kLinear) == 0) continue;
-      bool linear_better = false, dmp_better = false;
-      for (const PooledPoint& dp : curves.at(kDmp)) {
-        for (const PooledPoint& lp : curves.at(kLinear)) {
-          if (dp.magnitude != lp.magnitude) continue;
-          const auto di = wilson_interval(dp.successes, dp.episodes);
-          const auto li = wilson_interval(lp.successes, lp.episodes);
-          linear_better = linear_better || li.first > di.second;
-          dmp_better = dmp_better || di.first > li.second;
-        }
+// what outside forces interact with the system": the linear policy succeeds more often at
+// some magnitude, and the DMP at none
+std::vector<Finding> robustness_claims(const ResultStore& store, const SuiteContext& context,
+                                       const DisturbanceStudy& study) {
+  std::vector<Finding> family;
+  for (const std::string& b : context.backends()) {
+    const auto curves = study.curves(store, b);
+    if (curves.count(kDmp) == 0 || curves.count(kLinear) == 0) continue;
+    std::vector<Comparison> parts;
+    std::string effect;
+    int episodes = 0;
+    for (const PooledPoint& dp : curves.at(kDmp)) {
+      for (const PooledPoint& lp : curves.at(kLinear)) {
+        if (dp.magnitude != lp.magnitude) continue;
+        parts.push_back(compare_rates(lp.successes, lp.episodes, dp.successes, dp.episodes));
+        effect += fmt::format("{}{:g}: {}/{} vs {}/{}", effect.empty() ? "" : "; ", lp.magnitude,
+                              lp.successes, lp.episodes, dp.successes, dp.episodes);
+        episodes = std::max({episodes, lp.episodes, dp.episodes});
       }
-      const std::string verdict = linear_better && !dmp_better   ? "agrees"
-                                  : dmp_better && !linear_better ? "does not agree"
-                                                                 : "inconclusive";
-      out.claim(fmt::format(
-          "- **{}, section 6: \"the linear stochastic policy is much better suited for the task "
-          "… no matter what outside forces interact with the system\"** — {} under {} (a verdict "
-          "needs the Wilson intervals apart at some magnitude, and never the other way).",
-          b, verdict, study->noise() ? "execution noise" : "pushes"));
     }
+    const Comparison c = some_of(
+        parts,
+        "the linear policy succeeds more often than the DMP at some magnitude, and the DMP more "
+        "often at none (one-sided Fisher exact test per magnitude, Bonferroni over the "
+        "magnitudes)");
+    family.push_back(finding_of(
+        c,
+        "section 6: \"the linear stochastic policy is much better suited for the task … no "
+        "matter what outside forces interact with the system\"",
+        b, study.noise() ? "under execution noise" : "under pushes",
+        "successes, linear vs DMP, by magnitude: " + effect,
+        fmt::format("up to {} episodes per magnitude and policy", episodes), "episodes"));
   }
+  return family;
 }
 
 }  // namespace
@@ -208,9 +265,39 @@ SeedClaimsStudy::SeedClaimsStudy(const SuiteContext& context) : context_(context
   context.file().require_keys_in("seed_claims", {});
 }
 
+// The learners' claims of one group, by claim: each a family over the engines
+std::vector<std::vector<Finding>> learner_claims(const ResultStore& store, const LearningGroup& g,
+                                                 const std::vector<std::string>& backends) {
+  std::map<std::string, std::vector<Finding>> by_claim;
+  std::vector<std::string> order;
+  const auto add = [&](Finding f) {
+    if (by_claim.count(f.claim) == 0) order.push_back(f.claim);
+    by_claim[f.claim].push_back(std::move(f));
+  };
+  for (const std::string& b : backends) {
+    const auto sums = LearningStudy::summaries(store, g.name, b);
+    auto has = [&](const char* l) { return sums.count(l) > 0; };
+    if (g.base.policy_name == kDmp && has("fd") && has("reinforce") && has("pi2")) {
+      add(ordering_claim(g, b, sums));
+      add(cost_claim(store, g, b, sums, {"pi2", "fd"}, 50,
+                     "DMP: \"REINFORCE converges on a small cost quickly\""));
+    }
+    if (g.base.policy_name == kLinear && has("fd") && has("reinforce")) {
+      Finding f = cost_claim(store, g, b, sums, {"fd"}, 25,
+                             "linear policy: \"REINFORCE is able to find a low cost region "
+                             "quicker\" than FD");
+      f.details = "(The seed saw FD learn first in its one run and called it not significant.)";
+      add(std::move(f));
+    }
+  }
+  std::vector<std::vector<Finding>> out;
+  for (const std::string& claim : order) out.push_back(std::move(by_claim[claim]));
+  return out;
+}
+
 void SeedClaimsStudy::report(const ResultStore& store, ReportWriter& out) const {
   const auto* learning = context_.find<LearningStudy>("learning");
-  std::vector<Claim> claims;
+  std::vector<std::pair<std::string, Finding>> decided;  // (group, finding)
   std::string other_tasks;
   for (const LearningGroup& g : learning->groups()) {
     if (g.base.task_name != kSeedTask) {
@@ -218,15 +305,10 @@ void SeedClaimsStudy::report(const ResultStore& store, ReportWriter& out) const 
                                  g.base.task_name);
       continue;
     }
-    for (const std::string& b : context_.backends()) {
-      const auto sums = LearningStudy::summaries(store, g.name, b);
-      auto has = [&](const char* l) { return sums.count(l) > 0; };
-      if (g.base.policy_name == kDmp && has("fd") && has("reinforce") && has("pi2")) {
-        dmp_claims(store, g, b, sums, claims);
-      }
-      if (g.base.policy_name == kLinear && has("fd") && has("reinforce")) {
-        linear_claims(store, g, b, sums, claims);
-      }
+    for (std::vector<Finding>& family : learner_claims(store, g, context_.backends())) {
+      decide_family(family);
+      for (const Finding& f : family) decided.emplace_back(g.name, f);
+      out.claims(std::move(family));
     }
   }
   if (!other_tasks.empty()) {
@@ -235,14 +317,13 @@ void SeedClaimsStudy::report(const ResultStore& store, ReportWriter& out) const 
         "task, `{}`.",
         other_tasks, kSeedTask));
   }
-  for (const Claim& c : claims) {
-    const LearningGroup* g = learning->group(c.group);
-    out.claim(fmt::format("- **{}, group {} ({} substeps), {}** — {}. {}", c.engine, c.group,
-                          g->base.task->episode().substeps, c.claim, c.verdict, c.numbers));
+  out.claims(arrow_claims(store, context_));
+  for (const char* table : {"robustness", "stability"}) {
+    if (const auto* study = context_.find<DisturbanceStudy>(table)) {
+      out.claims(robustness_claims(store, context_, *study));
+    }
   }
-  arrow_claims(store, context_, out);
-  robustness_claims(store, context_, out);
-  out.after_claims(claims_across_steps(learning->groups(), claims));
+  out.after_claims(claims_across_steps(learning->groups(), decided));
 }
 
 StudyEntry SeedClaimsStudy::entry() {

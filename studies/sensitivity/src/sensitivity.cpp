@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/stats/compare.hpp"
 #include "peglab/stats/stats.hpp"
 
 namespace peglab {
@@ -160,42 +161,44 @@ void SensitivityStudy::report(const ResultStore& store, ReportWriter& out) const
       "engine, learner and seed, with the learning run's own random streams (so the noise is "
       "paired across θ₀). Per θ₀: runs that learned the task within the budget, with the "
       "Wilson 95% interval, and the median rollouts to the first success among them. The "
-      "claim **agrees** on an engine and learner when two θ₀ have disjoint intervals (where "
-      "learning starts changes whether it succeeds, beyond chance), **does not agree** when "
-      "every θ₀'s interval lies above one half (it learns from everywhere in the grid), and "
-      "is inconclusive else. Data: `csv/sensitivity.csv`, `csv/sensitivity_summary.csv`.");
+      "claim's test (its verdicts under \"Findings\"): for it, some two θ₀ learn at different "
+      "rates (one-sided Fisher exact tests over the ordered pairs, Bonferroni); against it, "
+      "every θ₀ learns more than half of the time (one-sided exact binomial tests, "
+      "intersection-union). Data: `csv/sensitivity.csv`, `csv/sensitivity_summary.csv`.");
   out.line();
   out.line(
-      "| group | engine | learner | θ₀: learned / runs [Wilson 95%], median rollouts | verdict "
-      "|");
+      "| group | engine | learner | θ₀: learned / runs [Wilson 95%], median rollouts | p for, "
+      "against (unadjusted) |");
   out.line("|---|---|---|---|---|");
   std::vector<std::tuple<std::string, std::string, std::string>> cases;
   for (const auto& row : store.query("SELECT DISTINCT grp, backend, learner FROM sensitivity ORDER "
                                      "BY grp, backend, learner")) {
     cases.emplace_back(row[0], row[1], row[2]);
   }
+  std::vector<Finding> family;
   for (const std::string& b : context_.backends()) {
     for (const auto& [group, backend, learner] : cases) {
-      if (backend == b) report_case(store, group, backend, learner, out);
+      if (backend == b) family.push_back(report_case(store, group, backend, learner, out));
     }
   }
+  out.claims(std::move(family));
   out.line();
   const FigureSpec fig = figures(store).front();
   out.figure(fig.file, fig.caption);
 }
 
-void SensitivityStudy::report_case(const ResultStore& store, const std::string& group,
-                                   const std::string& backend, const std::string& learner,
-                                   ReportWriter& out) const {
+Finding SensitivityStudy::report_case(const ResultStore& store, const std::string& group,
+                                      const std::string& backend, const std::string& learner,
+                                      ReportWriter& out) const {
   std::string cells;
-  std::vector<std::pair<double, double>> intervals;
+  std::vector<std::pair<int, int>> counts;  // (learned, runs) per θ₀
   for (const auto& row : store.query(fmt::format(
            "SELECT point, theta0, sum(learned), count(*) FROM sensitivity WHERE grp = '{}' AND "
            "backend = '{}' AND learner = '{}' GROUP BY point ORDER BY point",
            group, backend, learner))) {
     const int k = std::stoi(row[2]), n = std::stoi(row[3]);
     const auto interval = wilson_interval(k, n);
-    intervals.push_back(interval);
+    counts.emplace_back(k, n);
     std::vector<double> to_success;
     for (const auto& r : store.query(fmt::format(
              "SELECT rollouts_to_success FROM sensitivity WHERE grp = '{}' AND backend = "
@@ -208,20 +211,32 @@ void SensitivityStudy::report_case(const ResultStore& store, const std::string& 
     cells += fmt::format("{}({}): {}/{} [{:.2f}, {:.2f}], {}", cells.empty() ? "" : "; ",
                          comma_theta(row[1]), k, n, interval.first, interval.second, median);
   }
-  bool apart = false, everywhere = true;
-  for (std::size_t a = 0; a < intervals.size(); ++a) {
-    everywhere = everywhere && intervals[a].first > 0.5;
-    for (std::size_t c = 0; c < a; ++c) {
-      apart = apart || intervals[a].first > intervals[c].second ||
-              intervals[c].first > intervals[a].second;
+  std::vector<Comparison> pairs, everywhere;
+  for (std::size_t a = 0; a < counts.size(); ++a) {
+    everywhere.push_back(compare_rate_to(counts[a].first, counts[a].second, 0.5));
+    for (std::size_t c = 0; c < counts.size(); ++c) {
+      if (a == c) continue;
+      pairs.push_back(
+          compare_rates(counts[a].first, counts[a].second, counts[c].first, counts[c].second));
     }
   }
-  const std::string verdict = apart ? "agrees" : everywhere ? "does not agree" : "inconclusive";
-  out.line(fmt::format("| {} | {} | {} | {} | {} |", group, backend, learner, cells, verdict));
-  out.claim(
-      fmt::format("- **{}, {}, {}, section 6: \"the methods are very sensitive to the initial "
-                  "parameters\"** — {} ({} initial θ₀, \"Sensitivity to the initial parameters\").",
-                  backend, group, learner, verdict, intervals.size()));
+  Finding f;
+  f.claim = "section 6: \"the methods are very sensitive to the initial parameters\"";
+  f.engine = backend;
+  f.scope = group + ", " + learner;
+  f.test =
+      "some two θ₀ learn at different rates (one-sided Fisher exact tests over the ordered "
+      "pairs, Bonferroni); against: every θ₀ learns more than half of the time (exact binomial "
+      "tests, intersection-union)";
+  if (counts.size() >= 2) {
+    f.p_for = some_of(pairs, "").p_for;
+    f.p_against = all_of(everywhere, "").p_for;
+  }
+  f.effect = fmt::format("{} θ₀; see \"Sensitivity to the initial parameters\"", counts.size());
+  f.sample = fmt::format("{} runs per θ₀", counts.empty() ? 0 : counts.front().second);
+  out.line(fmt::format("| {} | {} | {} | {} | {}, {} |", group, backend, learner, cells,
+                       p_text(f.p_for), p_text(f.p_against)));
+  return f;
 }
 
 StudyEntry SensitivityStudy::entry() {

@@ -20,8 +20,9 @@
 
 /// The plugin ABI: raised whenever a type a plugin shares with the program (Catalog, the
 /// registries' entries, Task, World, Policy, Learner, ParamSet) changes its layout or its
-/// virtual functions. A plugin built for another ABI is refused when loaded.
-#define PEGLAB_PLUGIN_ABI_VERSION 3
+/// virtual functions (4: a study states its claims as Findings, study/report.hpp). A plugin
+/// built for another ABI is refused when loaded.
+#define PEGLAB_PLUGIN_ABI_VERSION 4
 
 /// What a plugin says about how it was built (C layout, read before anything else).
 struct peglab_plugin_abi_info {

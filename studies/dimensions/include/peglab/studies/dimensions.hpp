@@ -47,7 +47,7 @@ class DimensionsStudy final : public Study {
                       std::uint64_t seed) const;
   void report_engine(const ResultStore& store, const std::string& backend,
                      const std::vector<std::string>& bases, ReportWriter& out,
-                     std::vector<std::string>& verdicts) const;
+                     std::vector<std::string>& pooled_lines, std::vector<Finding>& findings) const;
   const SuiteContext& context_;
   const LearningStudy& learning_;
   std::vector<Cell> cells_;

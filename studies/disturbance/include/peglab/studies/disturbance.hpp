@@ -21,6 +21,7 @@
 // them, the Wilson 95% interval).
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,8 @@ class DisturbanceStudy final : public Study {
                         const std::string& learner, std::uint64_t seed,
                         const ResultStore& store) const;
   std::string rows_query() const;
-  void claim_unstable(const std::string& backend, const std::string& policy,
-                      const std::vector<PooledPoint>& points, ReportWriter& out) const;
+  std::optional<Finding> claim_unstable(const std::string& backend, const std::string& policy,
+                                        const std::vector<PooledPoint>& points) const;
   const SuiteContext& context_;
   std::string table_;
   bool noise_;

@@ -12,9 +12,11 @@
 // One unit per (group, engine, learner, seed), key learn/<group>/<engine>/<learner>/<seed>,
 // with the learning run's streams (seed, run 0). Tables learning_runs (one row a run: did it
 // learn, rollouts to the first success, the learned theta) and learning_iterations (one row
-// an iteration); CSVs of both and learning_summary.csv / learning_curves.csv (per group,
-// engine and learner: seeds learned, the median rollouts to success; the median and
-// quartiles over seeds of the noise-free cost against rollouts, Fig. 5's curves). Other
+// an iteration); CSVs of both and learning_summary.csv / learning_curves.csv /
+// success_curves.csv (per group, engine and learner: seeds learned, the Kaplan-Meier
+// median rollouts to success with its interval; the median and quartiles over seeds of the
+// noise-free cost against rollouts, Fig. 5's curves; the fraction of seeds learned against
+// rollouts, censored, with its band). Other
 // studies rerun its groups' problems and learned policies through this header.
 
 #include <Eigen/Core>
@@ -26,6 +28,7 @@
 #include <vector>
 
 #include "peglab/experiments/learning.hpp"
+#include "peglab/stats/survival.hpp"
 #include "peglab/study/study.hpp"
 
 namespace peglab {
@@ -57,7 +60,17 @@ struct RunSummary {
   int learned = 0;
   std::vector<double> rollouts;     ///< to the first success, of the runs that learned
   std::vector<double> final_costs;  ///< every run's last noise-free cost
+  /// Every run's rollouts to success, censored at its last rollout when it did not learn
+  /// (the Kaplan-Meier data: a run that did not learn counts, docs/statistics.md).
+  std::vector<SurvivalObservation> to_success;
+  /// Runs that differ (in learned theta, rollouts or cost): 1 for a noise-free learner
+  /// such as FD, whose every seed is the same run, so its seeds are not samples.
+  int distinct_runs = 0;
 };
+
+/// "median [low, high]" of a Kaplan-Meier median, in whole rollouts; ∞ for an end not
+/// reached within the data.
+std::string km_text(const SurvivalMedian& median);
 
 /// What a study that reruns learning groups ([sensitivity], [dimensions]) may narrow: its
 /// own learners, seeds and budget, so that a suite can afford it beside the groups' runs.
@@ -113,6 +126,7 @@ class LearningStudy final : public Study {
   void report(const ResultStore& store, ReportWriter& out) const override;
 
  private:
+  void report_aggregates(const ResultStore& store, const LearningGroup& g, ReportWriter& out) const;
   LearningGroup load_group(const std::string& name) const;
   Unit learning_unit(const LearningGroup& g, const std::string& backend, const std::string& learner,
                      std::uint64_t seed) const;

@@ -56,6 +56,7 @@ class StepRefinementStudy final : public Study {
   Unit probe_unit(const std::string& backend, const ResultStore& store) const;
   const LandscapeStudy* landscape() const;
   int production_substeps() const;  // the value grid's own step (the experiment's)
+  void headline(const ResultStore& store, ReportWriter& out) const;
   void report_points(const ResultStore& store, ReportWriter& out) const;
   void report_pairs(const ResultStore& store, ReportWriter& out) const;
   void report_converged(const ResultStore& store, ReportWriter& out) const;

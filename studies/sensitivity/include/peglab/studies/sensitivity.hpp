@@ -33,8 +33,10 @@ class SensitivityStudy final : public Study {
  private:
   Unit sensitivity_unit(const LearningGroup& g, const std::string& backend,
                         const std::string& learner, std::uint64_t seed, std::size_t index) const;
-  void report_case(const ResultStore& store, const std::string& group, const std::string& backend,
-                   const std::string& learner, ReportWriter& out) const;
+  /// The case's table row, and its finding.
+  Finding report_case(const ResultStore& store, const std::string& group,
+                      const std::string& backend, const std::string& learner,
+                      ReportWriter& out) const;
   const SuiteContext& context_;
   const LearningStudy& learning_;
   std::vector<const LearningGroup*> groups_;
