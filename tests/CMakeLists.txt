@@ -11,7 +11,7 @@ add_executable(peglab_unit_tests
   unit/report_test.cpp unit/store_test.cpp unit/stats_test.cpp unit/statistics_test.cpp)
 target_link_libraries(peglab_unit_tests PRIVATE
   peglab::core peglab::policies peglab::task_peg_insertion peglab::experiments peglab::study
-  peglab::study_learning peglab::study_dimensions peglab::study_disturbance peglab::stats
+  peglab::study_learning peglab::study_tuning peglab::study_dimensions peglab::study_disturbance peglab::stats
   peglab::builtin peglab::commands doctest::doctest fmt::fmt)
 # the distributed-suite test runs the CLI tests' mini suite
 target_compile_definitions(peglab_unit_tests PRIVATE

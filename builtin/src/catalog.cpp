@@ -12,6 +12,7 @@
 #include "peglab/studies/seed_claims.hpp"
 #include "peglab/studies/sensitivity.hpp"
 #include "peglab/studies/transfer.hpp"
+#include "peglab/studies/tuning.hpp"
 #include "peglab/tasks/peg_insertion.hpp"
 #include "peglab/tasks/push_box.hpp"
 
@@ -19,6 +20,7 @@ namespace peglab {
 
 void register_builtin_studies(Registry<StudyEntry>& registry) {
   registry.add(LearningStudy::entry());
+  registry.add(TuningStudy::entry());
   registry.add(LandscapeStudy::entry());
   registry.add(StepRefinementStudy::entry());
   registry.add(TransferStudy::entry());

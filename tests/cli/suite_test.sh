@@ -197,6 +197,35 @@ if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   [ -s "$odd/figures/fig5_dmp.png" ] || fail "no figures under an odd --out: $(tail -3 "$out/n.log")"
 fi
 
+# [tuning]: pi2's exploration chosen from two values on tuning seed 7, then learned with it
+# on the suite's seeds; the reported runs carry the chosen value and the report shows the
+# protocol (and suite a's report, which checks claims, opens with its findings table)
+cat >"$out/tuning.toml" <<EOF
+[suite]
+backends = ["box2d"]
+seeds = [1, 2]
+[learning.dmp]
+experiment = "$here/mini_dmp.toml"
+learners = ["pi2"]
+[tuning]
+seeds = [7]
+[tuning.pi2]
+set = "policy.variance"
+values = [0.001, 0.01]
+EOF
+"$peglab" suite "$out/tuning.toml" --out "$out/t" --jobs 2 --python /bin/false >"$out/t.log" 2>&1 ||
+  fail "tuning suite exited $? ($(tail -3 "$out/t.log"))"
+[ "$(sqlite3 "$out/t/results.sqlite" "SELECT COUNT(*) FROM tuning_runs WHERE phase = 'tune'")" = 2 ] ||
+  fail "tuning: expected 2 tuning runs (2 values x 1 tuning seed)"
+chosen=$(awk -F, '$9 == 1 {print $5}' "$out/t/csv/tuning_choices.csv")
+[ -n "$chosen" ] || fail "tuning: tuning_choices.csv marks no chosen value"
+[ "$(sqlite3 "$out/t/results.sqlite" "SELECT group_concat(DISTINCT value) || '/' || COUNT(*) FROM tuning_runs WHERE phase = 'report'")" = "$chosen/2" ] ||
+  fail "tuning: the reported runs (2 seeds) are not all of the chosen value $chosen"
+grep -q "## Tuning: each learner's setting chosen on tuning seeds" "$out/t/report.md" ||
+  fail "tuning: the report has no tuning part"
+[ "$(grep -m1 '^## ' "$out/a/report.md")" = "## Findings" ] ||
+  fail "the report does not open with its findings table"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures suite check(s) failed"
   exit 1

@@ -16,6 +16,7 @@
 #include "peglab/studies/dimensions.hpp"
 #include "peglab/studies/disturbance.hpp"
 #include "peglab/studies/learning.hpp"
+#include "peglab/studies/tuning.hpp"
 #include "peglab/study/study.hpp"
 
 namespace fs = std::filesystem;
@@ -313,4 +314,64 @@ TEST_CASE("report: the ordering claim is decided against when the data say so") 
   const std::string r = suite.report("seed_claims", *store, scratch.dir);
   CHECK(r.find(std::string(kOrdering) + "does not agree") != std::string::npos);
   CHECK(r.find("against it p = 0.00781") != std::string::npos);
+}
+
+namespace {
+
+// one phase-1 run of the tuning study: pi2 on group dmp at the index-th value
+void add_tuning_run(ResultStore& store, std::size_t index, int seed, bool learned,
+                    long long rollouts, double final_cost) {
+  const std::string key = fmt::format("tuning/tune/dmp/box2d/pi2/{}/{}", index, seed);
+  StoreRows rows("tuning_runs");
+  rows.add({{"key", key},
+            {"grp", std::string("dmp")},
+            {"policy", std::string("dmp")},
+            {"backend", std::string("box2d")},
+            {"learner", std::string("pi2")},
+            {"seed", static_cast<long long>(seed)},
+            {"phase", std::string("tune")},
+            {"setting", std::string("policy.variance")},
+            {"value_index", static_cast<long long>(index)},
+            {"value", 0.0},
+            {"budget", 100LL},
+            {"learned", static_cast<long long>(learned)},
+            {"rollouts_to_success", learned ? StoreValue{rollouts} : StoreValue{}},
+            {"iterations", 10LL},
+            {"final_noise_free_cost", final_cost}});
+  store.commit_run(key, "tuning", {rows});
+}
+
+struct Tuned : Loaded {
+  explicit Tuned(const fs::path& dir)
+      : Loaded(dir,
+               "[tuning]\ngroups = [\"dmp\"]\nseeds = [7, 8]\n[tuning.pi2]\nset = "
+               "\"policy.variance\"\nvalues = [0.001, 0.01, 0.1]\n") {
+    context->add("tuning", catalog.studies.at("tuning").load(*context));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("tuning: the most tuning seeds learned, then the fewest rollouts, decide") {
+  Scratch scratch;
+  const Tuned suite(scratch.dir);
+  const auto store = suite.store(scratch.dir / "results.sqlite");
+  const auto& study = dynamic_cast<const TuningStudy&>(suite.study("tuning"));
+  const LearningGroup& dmp = *suite.context->find<LearningStudy>("learning")->group("dmp");
+  const TuningGrid& grid = study.grids().front();
+  // value 0: 1 of 2 learned quickly; value 1: 2 of 2 in 60 and 80; value 2: 2 of 2 in 20, 100
+  add_tuning_run(*store, 0, 7, true, 10, 5.0);
+  TuningChoice c = study.choice(*store, dmp, "box2d", grid);
+  CHECK_FALSE(c.complete);  // a grid half run chooses nothing
+  add_tuning_run(*store, 0, 8, false, 0, 9.0);
+  add_tuning_run(*store, 1, 7, true, 60, 5.0);
+  add_tuning_run(*store, 1, 8, true, 80, 5.0);
+  add_tuning_run(*store, 2, 7, true, 20, 5.0);
+  add_tuning_run(*store, 2, 8, true, 100, 5.0);
+  c = study.choice(*store, dmp, "box2d", grid);
+  CHECK(c.complete);
+  CHECK(c.learned == std::vector<int>{1, 2, 2});
+  // a run that did not learn counts its budget: value 0 averages (10 + 100) / 2
+  CHECK(c.mean_rollouts == std::vector<double>{55.0, 70.0, 60.0});
+  CHECK(c.index == 2);  // most learned (1 and 2 tie), then the fewer rollouts on average
 }
