@@ -73,9 +73,11 @@ void decide_family(std::vector<Finding>& family, double alpha) {
     f.family_size = tested.size();
     f.p_for_adjusted = adj_for[j];
     f.p_against_adjusted = adj_against[j];
-    f.verdict = adj_for[j] <= alpha       ? "agrees"
-                : adj_against[j] <= alpha ? "does not agree"
-                                          : "inconclusive";
+    // a significant contradiction wins: a union claim ("at some magnitude, and never the
+    // other way") can have both
+    f.verdict = adj_against[j] <= alpha ? "does not agree"
+                : adj_for[j] <= alpha   ? "agrees"
+                                        : "inconclusive";
   }
 }
 
@@ -189,9 +191,9 @@ std::string findings_table(const std::vector<ReportWriter>& parts) {
   r += fmt::format(
       "Each claim is decided by the one-sided test stated with it under \"Claims, checked\", at "
       "level {:g} after Holm's adjustment over the engines and groups on which the claim is "
-      "checked: *agrees* when the test for the claim rejects, *does not agree* when the test "
-      "against it does, *inconclusive* otherwise (a tie never decides); how many seeds would "
-      "decide an inconclusive one is on its line there (docs/statistics.md).\n\n",
+      "checked: *does not agree* when the test against it rejects, else *agrees* when the test "
+      "for it does, else *inconclusive* (a tie never decides); how many seeds would decide an "
+      "inconclusive one is on its line there (docs/statistics.md).\n\n",
       kClaimAlpha);
   r += markdown_table(
       {"claim", "where", "verdict", "effect", "p for (Holm)", "p against (Holm)", "sample"}, rows);

@@ -375,3 +375,28 @@ TEST_CASE("tuning: the most tuning seeds learned, then the fewest rollouts, deci
   CHECK(c.mean_rollouts == std::vector<double>{55.0, 70.0, 60.0});
   CHECK(c.index == 2);  // most learned (1 and 2 tie), then the fewer rollouts on average
 }
+
+TEST_CASE("decide_family: Holm over the family, a contradiction wins, a tie never decides") {
+  const auto finding = [](double p_for, double p_against) {
+    Finding f;
+    f.claim = "c";
+    f.engine = "e";
+    f.p_for = p_for;
+    f.p_against = p_against;
+    return f;
+  };
+  std::vector<Finding> family = {finding(0.01, 1),      finding(0.02, 1),
+                                 finding(0.04, 1),      finding(1, 1),
+                                 finding(0.001, 0.001), finding(std::nan(""), std::nan(""))};
+  decide_family(family);
+  // Holm over the 5 tested: p for 0.001, 0.01, 0.02, 0.04, 1 -> 0.005, 0.04, 0.06, 0.08, 1
+  CHECK(family[0].p_for_adjusted == doctest::Approx(0.04));
+  CHECK(family[0].verdict == "agrees");
+  CHECK(family[1].verdict == "inconclusive");  // 0.06 after the adjustment
+  CHECK(family[2].verdict == "inconclusive");
+  CHECK(family[3].verdict == "inconclusive");    // a tie: p = 1 both ways
+  CHECK(family[4].verdict == "does not agree");  // significant both ways: against wins
+  CHECK(family[5].verdict == "no estimate");
+  CHECK(family[0].family_size == 5);
+  CHECK(family[0].bullet().find("Holm over the 5 engines and groups") != std::string::npos);
+}

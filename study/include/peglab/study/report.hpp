@@ -21,9 +21,9 @@ inline constexpr double kClaimAlpha = 0.05;
 
 /// A claim checked by a stated test. The study states the test and gives two one-sided
 /// p-values, for the claim's direction and against it; decide_family() adjusts them over
-/// the family (Holm) and sets the verdict: "agrees" when the adjusted p for the claim is at
-/// most alpha, "does not agree" when the adjusted p against it is, "inconclusive"
-/// otherwise (a tie never decides), "no estimate" when there was nothing to test.
+/// the family (Holm) and sets the verdict: "does not agree" when the adjusted p against the
+/// claim is at most alpha, else "agrees" when the adjusted p for it is, else
+/// "inconclusive" (a tie never decides); "no estimate" when there was nothing to test.
 struct Finding {
   std::string claim;   ///< the claim as the seed words it, with where it makes it
   std::string engine;  ///< the engine the data came from
