@@ -9,17 +9,17 @@
 namespace peglab {
 namespace {
 
-constexpr double kAlpha = 0.05, kPower = 0.8;
+constexpr double kPower = 0.8;
 
 // The sign test of `above` against `below` runs (ties with the constant dropped):
 // "for" is more runs on the favoured side than chance
-Comparison sign_test(int favoured, int other, const std::string& what) {
+Comparison sign_test(int favoured, int other, const std::string& what, double alpha) {
   Comparison c;
   const int n = favoured + other;
   c.p_for = binomial_test_p(favoured, n, 0.5, Alternative::greater);
   c.p_against = binomial_test_p(favoured, n, 0.5, Alternative::less);
   c.test = "one-sided sign test of " + what;
-  c.needed = n == 0 ? -1 : seeds_for_one_rate(static_cast<double>(favoured) / n, 0.5);
+  c.needed = n == 0 ? -1 : seeds_for_one_rate(static_cast<double>(favoured) / n, 0.5, alpha);
   return c;
 }
 
@@ -88,7 +88,7 @@ int seeds_for_one_rate(double q, double p0, double alpha, double power) {
 }
 
 Comparison compare_times(const std::vector<SurvivalObservation>& a, bool a_repeats,
-                         const std::vector<SurvivalObservation>& b, bool b_repeats) {
+                         const std::vector<SurvivalObservation>& b, bool b_repeats, double alpha) {
   const auto inf = std::numeric_limits<double>::infinity();
   if (a_repeats && b_repeats) {
     const SurvivalObservation ca = constant_of(a), cb = constant_of(b);
@@ -102,7 +102,7 @@ Comparison compare_times(const std::vector<SurvivalObservation>& a, bool a_repea
       favoured += side > 0;
       other += side < 0;
     }
-    return sign_test(favoured, other, "the runs' rollouts to success against the constant");
+    return sign_test(favoured, other, "the runs' rollouts to success against the constant", alpha);
   }
   const LogRankResult lr = log_rank(a, b);
   Comparison c;
@@ -116,7 +116,7 @@ Comparison compare_times(const std::vector<SurvivalObservation>& a, bool a_repea
   }
   const double ratio = std::exp(lr.observed_minus_expected / lr.variance);  // Peto's estimate
   if (!(ratio > 0) || !std::isfinite(ratio)) return c;  // separation beyond doubles
-  const int needed_events = events_for_log_rank(ratio, kAlpha, kPower);
+  const int needed_events = events_for_log_rank(ratio, alpha, kPower);
   const double event_fraction =
       static_cast<double>(events) / static_cast<double>(a.size() + b.size());
   c.needed =
@@ -125,7 +125,7 @@ Comparison compare_times(const std::vector<SurvivalObservation>& a, bool a_repea
 }
 
 Comparison compare_values(const std::vector<double>& a, bool a_repeats,
-                          const std::vector<double>& b, bool b_repeats) {
+                          const std::vector<double>& b, bool b_repeats, double alpha) {
   if (a.empty() || b.empty()) return {};
   if (a_repeats && b_repeats) return as_numbers(a.front(), b.front(), "the values");
   if (a_repeats || b_repeats) {
@@ -137,34 +137,34 @@ Comparison compare_values(const std::vector<double>& a, bool a_repeats,
       favoured += a_lower;
       other += a_higher;
     }
-    return sign_test(favoured, other, "the runs' values against the constant");
+    return sign_test(favoured, other, "the runs' values against the constant", alpha);
   }
   Comparison c;
   c.p_for = mann_whitney_p(a, b, Alternative::less);
   c.p_against = mann_whitney_p(a, b, Alternative::greater);
   c.test = "one-sided Mann-Whitney U test";
-  c.needed = seeds_for_rank_test(probability_of_improvement(a, b), kAlpha, kPower);
+  c.needed = seeds_for_rank_test(probability_of_improvement(a, b), alpha, kPower);
   return c;
 }
 
-Comparison compare_rates(int k1, int n1, int k2, int n2) {
+Comparison compare_rates(int k1, int n1, int k2, int n2, double alpha) {
   Comparison c;
   c.p_for = fisher_exact_p(k1, n1, k2, n2, Alternative::greater);
   c.p_against = fisher_exact_p(k1, n1, k2, n2, Alternative::less);
   c.test = "one-sided Fisher exact test";
   if (n1 > 0 && n2 > 0) {
     c.needed = seeds_for_two_rates(static_cast<double>(k1) / n1, static_cast<double>(k2) / n2,
-                                   kAlpha, kPower);
+                                   alpha, kPower);
   }
   return c;
 }
 
-Comparison compare_rate_to(int k, int n, double p0) {
+Comparison compare_rate_to(int k, int n, double p0, double alpha) {
   Comparison c;
   c.p_for = binomial_test_p(k, n, p0, Alternative::greater);
   c.p_against = binomial_test_p(k, n, p0, Alternative::less);
   c.test = "one-sided exact binomial test";
-  if (n > 0) c.needed = seeds_for_one_rate(static_cast<double>(k) / n, p0, kAlpha, kPower);
+  if (n > 0) c.needed = seeds_for_one_rate(static_cast<double>(k) / n, p0, alpha, kPower);
   return c;
 }
 

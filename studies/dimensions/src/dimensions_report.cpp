@@ -169,7 +169,7 @@ void DimensionsStudy::report_engine(const ResultStore& store, const std::string&
     if (c.needed > 0) {
       f.to_decide = fmt::format(
           "about {} distinct runs at the observed rate (power 0.8 at "
-          "level 0.05).",
+          "level 0.05 for this test; the family's adjustment asks somewhat more).",
           c.needed);
     }
     findings.push_back(std::move(f));

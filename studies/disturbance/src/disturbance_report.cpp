@@ -119,8 +119,10 @@ std::optional<Finding> DisturbanceStudy::claim_unstable(
                          small->episodes, lo, hi, half_text(half_of(points)));
   f.sample = fmt::format("{} episodes", small->episodes);
   if (c.needed > 0) {
-    f.to_decide =
-        fmt::format("about {} episodes at the observed rate (power 0.8 at level 0.05).", c.needed);
+    f.to_decide = fmt::format(
+        "about {} episodes at the observed rate (power 0.8 at level 0.05 for this test; the "
+        "family's adjustment asks somewhat more).",
+        c.needed);
   }
   return f;
 }

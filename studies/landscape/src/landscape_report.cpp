@@ -268,7 +268,10 @@ void LandscapeStudy::report_arrows(const ResultStore& store, ReportWriter& out) 
     for (const auto& [learner, s] : stats) {
       // no arrow in one part: nothing to compare
       estimated = estimated && s.steep > 0 && s.flat > 0;
-      parts.push_back(compare_rates(s.steep_down, s.steep, s.flat_down, s.flat));
+      // the level each test gets for the sample count: Bonferroni over learners and engines
+      const double alpha =
+          kClaimAlpha / static_cast<double>(stats.size() * context_.backends().size());
+      parts.push_back(compare_rates(s.steep_down, s.steep, s.flat_down, s.flat, alpha));
       effect += fmt::format("{}{} {}/{} steep, {}/{} flat", effect.empty() ? "" : "; ", learner,
                             s.steep_down, s.steep, s.flat_down, s.flat);
       arrows = std::max(arrows, s.steep + s.flat);

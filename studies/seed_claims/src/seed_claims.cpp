@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -41,12 +42,18 @@ std::string seeds_text(const RunSummary& s) {
 }
 
 // "N seeds per learner would decide it at the observed effect" (power 0.8, level 0.05)
+// The level each test of a claim gets for counting the sample that would decide it:
+// Bonferroni over its parts and the engines of its family (conservative next to Holm)
+double level_each(std::size_t parts, std::size_t engines) {
+  return kClaimAlpha / static_cast<double>(std::max<std::size_t>(1, parts * engines));
+}
+
 std::string needed_text(const Comparison& c, const std::string& unit) {
   if (c.needed == 0) return "no number of " + unit + " decides it: the observed effect is nil.";
   if (c.needed < 0) return "";
   return fmt::format(
-      "about {} {} per learner at the observed effect (power 0.8 at level 0.05 for each "
-      "test, before the adjustment over the family).",
+      "about {} {} per learner at the observed effect (power 0.8 for each test at level "
+      "0.05 divided by its parts and engines: a conservative count).",
       c.needed, unit);
 }
 
@@ -92,11 +99,12 @@ std::string time_text(const std::string& learner, const RunSummary& s) {
 
 // "REINFORCE outperformed PI² which outperformed FD": rollouts to success with censoring
 Finding ordering_claim(const LearningGroup& g, const std::string& b,
-                       const std::map<std::string, RunSummary>& sums) {
+                       const std::map<std::string, RunSummary>& sums, std::size_t engines) {
+  const double alpha = level_each(2, engines);
   const RunSummary &fd = sums.at("fd"), &re = sums.at("reinforce"), &pi = sums.at("pi2");
   const Comparison c = all_of(
-      {compare_times(re.to_success, repeats(re), pi.to_success, repeats(pi)),
-       compare_times(pi.to_success, repeats(pi), fd.to_success, repeats(fd))},
+      {compare_times(re.to_success, repeats(re), pi.to_success, repeats(pi), alpha),
+       compare_times(pi.to_success, repeats(pi), fd.to_success, repeats(fd), alpha)},
       "REINFORCE sooner than PI² and PI² sooner than FD, both (intersection-union: the larger "
       "p; against: either reversed, Bonferroni), each by the one-sided log-rank test of "
       "rollouts to success with runs that did not learn censored at the budget, or the sign "
@@ -118,7 +126,9 @@ std::string costs_text(const std::string& learner, const std::vector<double>& co
 // One learner's costs after `budget` rollouts lower than each of the others'
 Finding cost_claim(const ResultStore& store, const LearningGroup& g, const std::string& b,
                    const std::map<std::string, RunSummary>& sums,
-                   const std::vector<std::string>& others, long budget, std::string claim) {
+                   const std::vector<std::string>& others, long budget, std::string claim,
+                   std::size_t engines) {
+  const double alpha = level_each(others.size(), engines);
   const std::vector<double> mine = costs_at(store, g.name, b, "reinforce", budget);
   std::vector<Comparison> parts;
   std::string effect = costs_text("reinforce", mine);
@@ -128,7 +138,7 @@ Finding cost_claim(const ResultStore& store, const LearningGroup& g, const std::
     const std::vector<double> theirs = costs_at(store, g.name, b, o, budget);
     estimated = estimated && !theirs.empty();
     parts.push_back(
-        compare_values(mine, repeats(sums.at("reinforce")), theirs, repeats(sums.at(o))));
+        compare_values(mine, repeats(sums.at("reinforce")), theirs, repeats(sums.at(o)), alpha));
     effect += ", " + costs_text(o, theirs);
     sample += ", " + label(o) + " " + seeds_text(sums.at(o));
   }
@@ -201,12 +211,13 @@ std::vector<Finding> arrow_claims(const ResultStore& store, const SuiteContext& 
     const auto stats = arrow_stats(store, load_value_grid(store, b), b);
     if (stats.count("pi2") == 0 || stats.size() < 2) continue;
     const ArrowStats& pi = stats.at("pi2");
+    const double alpha = level_each(stats.size() - 1, context.backends().size());
     std::vector<Comparison> parts;
     std::string effect = "downhill arrows: " + arrows_text("pi2", pi);
     for (const auto& [learner, s] : stats) {
       if (learner == "pi2") continue;
       parts.push_back(compare_rates(s.steep_down + s.flat_down, s.steep + s.flat,
-                                    pi.steep_down + pi.flat_down, pi.steep + pi.flat));
+                                    pi.steep_down + pi.flat_down, pi.steep + pi.flat, alpha));
       effect += ", " + arrows_text(learner, s);
     }
     const Comparison c = all_of(
@@ -236,7 +247,9 @@ std::vector<Finding> robustness_claims(const ResultStore& store, const SuiteCont
     for (const PooledPoint& dp : curves.at(kDmp)) {
       for (const PooledPoint& lp : curves.at(kLinear)) {
         if (dp.magnitude != lp.magnitude) continue;
-        parts.push_back(compare_rates(lp.successes, lp.episodes, dp.successes, dp.episodes));
+        parts.push_back(
+            compare_rates(lp.successes, lp.episodes, dp.successes, dp.episodes,
+                          level_each(curves.at(kDmp).size(), context.backends().size())));
         effect += fmt::format("{}{:g}: {}/{} vs {}/{}", effect.empty() ? "" : "; ", lp.magnitude,
                               lp.successes, lp.episodes, dp.successes, dp.episodes);
         episodes = std::max({episodes, lp.episodes, dp.episodes});
@@ -278,14 +291,15 @@ std::vector<std::vector<Finding>> learner_claims(const ResultStore& store, const
     const auto sums = LearningStudy::summaries(store, g.name, b);
     auto has = [&](const char* l) { return sums.count(l) > 0; };
     if (g.base.policy_name == kDmp && has("fd") && has("reinforce") && has("pi2")) {
-      add(ordering_claim(g, b, sums));
+      add(ordering_claim(g, b, sums, backends.size()));
       add(cost_claim(store, g, b, sums, {"pi2", "fd"}, 50,
-                     "DMP: \"REINFORCE converges on a small cost quickly\""));
+                     "DMP: \"REINFORCE converges on a small cost quickly\"", backends.size()));
     }
     if (g.base.policy_name == kLinear && has("fd") && has("reinforce")) {
       Finding f = cost_claim(store, g, b, sums, {"fd"}, 25,
                              "linear policy: \"REINFORCE is able to find a low cost region "
-                             "quicker\" than FD");
+                             "quicker\" than FD",
+                             backends.size());
       f.details = "(The seed saw FD learn first in its one run and called it not significant.)";
       add(std::move(f));
     }

@@ -18,9 +18,10 @@ namespace peglab {
 struct Comparison {
   double p_for = 1, p_against = 1;
   std::string test;  ///< the test, in a few words
-  /// Runs per group for power 0.8 at level 0.05 (one test, before any adjustment over a
-  /// family) to decide the direction the data lean to, at the observed effect; 0 when no
-  /// effect was observed (no sample decides it), -1 when not computable.
+  /// Runs per group for power 0.8 at the comparison's `alpha` (give the level each test
+  /// gets after the family's adjustment, e.g. 0.05 / tests) to decide the direction the
+  /// data lean to, at the observed effect; 0 when no effect was observed (no sample decides
+  /// it), -1 when not computable.
   int needed = -1;
 };
 
@@ -36,18 +37,19 @@ int seeds_for_one_rate(double q, double p0, double alpha = 0.05, double power = 
 /// Rollouts to success, a sooner than b: the one-sided log-rank test of the censored times;
 /// the sign test against a constant when one side repeats one run.
 Comparison compare_times(const std::vector<SurvivalObservation>& a, bool a_repeats,
-                         const std::vector<SurvivalObservation>& b, bool b_repeats);
+                         const std::vector<SurvivalObservation>& b, bool b_repeats,
+                         double alpha = 0.05);
 
 /// Values (costs), a lower than b: the one-sided Mann-Whitney U test; the sign test against
 /// a constant when one side repeats one run.
 Comparison compare_values(const std::vector<double>& a, bool a_repeats,
-                          const std::vector<double>& b, bool b_repeats);
+                          const std::vector<double>& b, bool b_repeats, double alpha = 0.05);
 
 /// Success rates, k1/n1 higher than k2/n2: the one-sided Fisher exact test.
-Comparison compare_rates(int k1, int n1, int k2, int n2);
+Comparison compare_rates(int k1, int n1, int k2, int n2, double alpha = 0.05);
 
 /// A success rate higher than p0: the one-sided exact binomial test.
-Comparison compare_rate_to(int successes, int trials, double p0);
+Comparison compare_rate_to(int successes, int trials, double p0, double alpha = 0.05);
 
 /// The comparison with its direction reversed ("a is worse than b").
 Comparison reversed(Comparison c);
