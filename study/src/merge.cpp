@@ -3,10 +3,13 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <set>
 
 #include "peglab/core/errors.hpp"
+#include "peglab/experiments/experiment_file.hpp"
 #include "peglab/plugin/loader.hpp"
 #include "peglab/study/store.hpp"
 #include "peglab/study/suite.hpp"
@@ -40,6 +43,13 @@ std::vector<std::string> shard_stores(const MergeArgs& args, Identity& first) {
     if (!fs::is_regular_file(path, ec)) {
       throw InputError("shard '" + dir + "' holds no results.sqlite (made by `peglab suite " +
                        "--shard K/N --out " + dir + "`)");
+    }
+    // sqlite writes its -shm and -wal files beside a store even to read it: a read-only
+    // folder is not a damaged store
+    if (::access(dir.c_str(), W_OK) != 0) {
+      throw InputError("shard '" + dir + "' is in a folder that cannot be written (read-only?): " +
+                       "SQLite must write beside a store to read it; copy the folder somewhere " +
+                       "writable and merge the copy");
     }
     ResultStore::check_resumable(path.string());
     if (!seen.insert(fs::weakly_canonical(path).string()).second) {
@@ -98,10 +108,38 @@ void merge_into(const fs::path& out, const std::vector<std::string>& stores,
   }
 }
 
+// Refused before anything is opened: merging a shard into itself would rewrite its marks
+void check_output_is_not_a_shard(const MergeArgs& args) {
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::path(args.out), ec);
+  for (const std::string& dir : args.shards) {
+    if (!ec && fs::weakly_canonical(fs::path(dir), ec) == out) {
+      throw InputError("the output folder '" + args.out + "' is one of the shards ('" + dir +
+                       "'): merge into a new folder");
+    }
+  }
+}
+
+// --suite: the shards must be of that file (its content as parsed), checked before any write
+void check_suite_option(const MergeArgs& args, const Identity& first) {
+  if (args.suite_file.empty()) return;
+  std::string recorded, recorded_path;
+  for (const auto& [key, value] : first) {
+    if (key == "suite_canonical") recorded = value;
+    if (key == "suite_path") recorded_path = value;
+  }
+  if (!recorded.empty() && recorded != ExperimentFile::load(args.suite_file).canonical()) {
+    throw InputError("the shards were made from another suite file than --suite '" +
+                     args.suite_file + "' (they record '" + recorded_path +
+                     "'): merge them with their own suite file");
+  }
+}
+
 }  // namespace
 
 int run_merge(Catalog& catalog, const MergeArgs& args) {
   if (args.shards.empty()) throw InputError("peglab merge: give at least one shard folder");
+  check_output_is_not_a_shard(args);
   Identity first;
   const std::vector<std::string> stores = shard_stores(args, first);
   std::string suite_path = args.suite_file;
@@ -110,6 +148,7 @@ int run_merge(Catalog& catalog, const MergeArgs& args) {
     // the plugins the shards ran with, by path (their digests are compared on resume)
     if (key.rfind("plugin ", 0) == 0) load_plugin(catalog, key.substr(7), "the shards' stores");
   }
+  check_suite_option(args, first);
   merge_into(fs::path(args.out), stores, first);
   SuiteArgs finish;
   finish.file = suite_path;

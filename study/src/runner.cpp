@@ -123,6 +123,15 @@ bool run_units(std::vector<PlannedUnit>& units, ResultStore& store, int jobs,
 // file its studies name, compared as parsed (comments and layout do not count), the
 // plugins byte for byte, and the peglab version.
 void check_same_inputs(const ResultStore& store, const SuiteSpec& spec, const std::string& out) {
+  // the suite file whatever its path (the inputs below are compared by name): results of
+  // another suite (`merge --suite B` of A's shards, `--resume` with B) are refused
+  const std::string stored_suite = store.meta("suite_canonical");
+  if (!stored_suite.empty() && stored_suite != spec.inputs.front().second) {
+    throw InputError(fmt::format(
+        "the results in '{}' were made from another suite file ('{}'), not from '{}': finish "
+        "them with that file, or use another --out",
+        out, store.meta("suite_path"), spec.path));
+  }
   const std::string version = store.meta("peglab_version");
   if (!version.empty() && version != PEGLAB_VERSION) {
     throw InputError(
@@ -182,6 +191,7 @@ std::unique_ptr<ResultStore> open_store(const SuiteArgs& args, const SuiteSpec& 
   store->set_meta("shard", shard);
   store->set_meta("suite_file", spec.text);
   store->set_meta("suite_path", spec.path);
+  store->set_meta("suite_canonical", spec.inputs.front().second);  // the suite file, as parsed
   for (const auto& [name, canonical] : spec.inputs) store->set_meta("input " + name, canonical);
   store->set_meta("peglab_version", PEGLAB_VERSION);
   for (const PluginRecord& p : spec.plugins) store->set_meta("plugin " + p.path, p.sha256);

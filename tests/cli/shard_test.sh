@@ -64,6 +64,34 @@ run 2 resume_other.log "$peglab" suite mini_suite.toml --shard 2/3 --out s1 --re
 grep -q "are shard 1/3; this run is shard 2/3" resume_other.log || fail "resume as another shard: $(cat resume_other.log)"
 run 2 bad_shard.log "$peglab" suite mini_suite.toml --shard 4/3 --out s4
 grep -q "a shard is K/N with 1 <= K <= N" bad_shard.log || fail "--shard 4/3: $(cat bad_shard.log)"
+# issue 28: merge --suite B of A's shards is refused before anything is written
+run 2 merge_suite.log "$peglab" merge merged_suite s1 s2 s3 --suite other_suite.toml --python /bin/false
+grep -q "the shards were made from another suite file than --suite 'other_suite.toml'" merge_suite.log ||
+  fail "merge --suite of another suite: $(cat merge_suite.log)"
+[ -e merged_suite/results.sqlite ] && fail "a merge refused for --suite created a store"
+# ... and so is --resume of one suite's results with another suite file
+run 2 resume_suite.log "$peglab" suite other_suite.toml --out whole --resume --python /bin/false
+grep -q "were made from another suite file" resume_suite.log ||
+  fail "--resume with another suite file: $(cat resume_suite.log)"
+# an output that is one of the shards is refused before it is touched
+cp -r s1 s1_copy
+rm -f s1_copy/.peglab.lock
+before=$(sqlite3 s1_copy/results.sqlite "SELECT value FROM meta WHERE key = 'shard'")
+run 2 merge_self.log "$peglab" merge s1_copy s1_copy s2 --python /bin/false
+grep -q "the output folder 's1_copy' is one of the shards" merge_self.log ||
+  fail "output among the shards: $(cat merge_self.log)"
+[ "$(sqlite3 s1_copy/results.sqlite "SELECT value FROM meta WHERE key = 'shard'")" = "$before" ] ||
+  fail "a refused merge into one of its shards changed that shard's marks"
+# a shard in a folder that cannot be written is not called damaged (as root, chmod does
+# not stop writes: the check runs only for another user)
+if [ "$(id -u)" != 0 ]; then
+  cp -r s2 s2_ro
+  rm -f s2_ro/.peglab.lock
+  chmod a-w s2_ro
+  run 2 merge_ro.log "$peglab" merge merged_ro s1 s2_ro --python /bin/false
+  grep -q "cannot be written (read-only?)" merge_ro.log || fail "read-only shard: $(cat merge_ro.log)"
+  chmod u+w s2_ro
+fi
 
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
