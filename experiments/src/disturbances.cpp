@@ -43,6 +43,9 @@ DisturbanceKind read_kind(const ExperimentFile& file, const std::string& t,
   return spec.kind;
 }
 
+// magnitudes x samples, per policy (and per experiment run of `peglab disturb`)
+constexpr double kMaxDisturbanceEpisodes = 100000;
+
 // magnitudes: finite, >= 0, increasing
 std::vector<double> read_magnitudes(const ExperimentFile& file, const std::string& t) {
   const auto magnitudes = file.reals(t, "magnitudes");
@@ -115,6 +118,16 @@ std::optional<DisturbanceSpec> load_disturbance_spec(const ExperimentFile& file,
   spec.kind = read_kind(file, t, default_kind);
   spec.magnitudes = read_magnitudes(file, t);
   read_draws(file, t, spec);
+  // a bound on the whole table's work, per policy: the corpus's 100 magnitudes x 100000
+  // samples (10^7 episodes) passed every per-key check
+  const double episodes = static_cast<double>(spec.magnitudes.size()) * spec.samples;
+  if (episodes > kMaxDisturbanceEpisodes) {
+    throw InputError(file.where(t, "samples") +
+                     fmt::format("{} magnitudes x {} samples is {:.0f} episodes per policy, more "
+                                 "than the {:.0f} allowed: use fewer samples or magnitudes",
+                                 spec.magnitudes.size(), spec.samples, episodes,
+                                 kMaxDisturbanceEpisodes));
+  }
   return spec;
 }
 

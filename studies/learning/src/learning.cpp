@@ -18,6 +18,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double number(const std::string& text) { return text.empty() ? kNaN : std::stod(text); }
 
+// One learning run's physics steps at most: 1e10 is about 4 hours of Box2D (1.3 µs a
+// step); the full suite's largest run takes 2.3e7
+constexpr double kMaxRunSteps = 1e10;
+
 const std::vector<std::string> kGroupKeys = {"experiment", "learners", "max_iterations", "sets"};
 
 std::string run_key(const std::string& group, const std::string& backend,
@@ -128,10 +132,22 @@ LearningGroup LearningStudy::load_group(const std::string& name) const {
       throw InputError(file.where(table, "learners") + "unknown learner '" + l +
                        "'; known learners: " + catalog.learners.known_names());
     }
+    LearningProblem problem;
     try {
-      (void)with_learner(g.base, *g.experiment, l);  // a learner the policy cannot serve
+      problem = with_learner(g.base, *g.experiment, l);  // a learner the policy cannot serve
     } catch (const InputError& e) {
       throw InputError(file.where(table, "learners") + "learner '" + l + "': " + e.what());
+    }
+    // a bound on one run's work: every input can be in range and the product absurd
+    const double steps = learning_cost(problem);
+    if (steps > kMaxRunSteps) {
+      throw InputError(
+          file.where(table, file.has_key(table, "max_iterations") ? "max_iterations" : "learners") +
+          fmt::format("learner '{}': {} iterations of {:.0f} rollouts is {:.3g} "
+                      "physics steps, more than the {:.0e} allowed for one run",
+                      l, problem.max_iterations,
+                      steps / problem.max_iterations / episode_cost(*problem.task), steps,
+                      kMaxRunSteps));
     }
   }
   require_unique(file, table, "learners", g.learners);
