@@ -344,14 +344,18 @@ bool ProblemRollouts::succeeded() const {
 namespace {
 
 // One batch of the learner's proposals, rollout k with the stream (seed, run, iteration,
-// k) only, so the batch is the same for any thread count
+// k) only, so the batch is the same for any thread count. `stop` is checked before each
+// rollout, so that a stop request is honoured within one rollout, not one batch (a batch
+// of 10 000 rollouts takes minutes); a stopped batch is incomplete and must be dropped.
 std::vector<RolloutSample> run_batch(
     const LearningProblem& problem, const std::vector<Eigen::VectorXd>& thetas, int iteration,
     tbb::task_arena& arena,
-    tbb::enumerable_thread_specific<std::unique_ptr<ProblemRollouts>>& workers) {
+    tbb::enumerable_thread_specific<std::unique_ptr<ProblemRollouts>>& workers,
+    const std::atomic<bool>* stop) {
   std::vector<RolloutSample> batch(thetas.size());
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, thetas.size(), [&](std::size_t k) {
+      if (stop != nullptr && stop->load()) return;
       std::unique_ptr<ProblemRollouts>& w = workers.local();
       if (!w) w = std::make_unique<ProblemRollouts>(problem);
       batch[k] = w->run(
@@ -387,7 +391,11 @@ LearningResult run_learning(const LearningProblem& problem,
     if (iteration > 0) {
       const std::vector<Eigen::VectorXd> thetas = learner->ask();
       const std::vector<RolloutSample> batch =
-          run_batch(problem, thetas, iteration, arena, workers);
+          run_batch(problem, thetas, iteration, arena, workers, stop);
+      if (stop != nullptr && stop->load()) {  // the batch is incomplete: never told
+        result.stopped = true;
+        break;
+      }
       result.rollouts += static_cast<long>(thetas.size());
       const UpdateInfo info = learner->tell(batch);
       record.batch_mean_cost = info.mean_cost;

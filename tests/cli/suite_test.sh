@@ -226,6 +226,32 @@ grep -q "## Tuning: each learner's setting chosen on tuning seeds" "$out/t/repor
 [ "$(grep -m1 '^## ' "$out/a/report.md")" = "## Findings" ] ||
   fail "the report does not open with its findings table"
 
+# SIGTERM in the middle of a long learning unit (one batch of 10 000 rollouts: half a minute or more)
+# stops the suite within a rollout, keeps the finished units and says how to resume; the
+# bound checked here (10 s) is generous for a machine shared with other jobs
+cat >"$out/long.toml" <<EOF
+[suite]
+backends = ["box2d"]
+seeds = [1]
+[learning.dmp]
+experiment = "$here/mini_dmp.toml"
+learners = ["pi2"]
+sets = ["learner.pi2.batch_size=10000", "policy.theta_y=0.0"]
+EOF
+"$peglab" suite "$out/long.toml" --out "$out/long" --jobs 1 --python /bin/false >"$out/long.log" 2>&1 &
+pid=$!
+sleep 3
+start=$(date +%s%N)
+kill -TERM "$pid"
+wait "$pid"
+status=$?
+elapsed_ms=$((($(date +%s%N) - start) / 1000000))
+[ "$status" = 1 ] || fail "a suite stopped by SIGTERM exited $status, expected 1 ($(tail -3 "$out/long.log"))"
+[ "$elapsed_ms" -lt 5000 ] || fail "a suite took $elapsed_ms ms to stop after SIGTERM"
+grep -q "interrupted: .*rerun with --resume" "$out/long.log" ||
+  fail "a stopped suite does not say how to resume: $(tail -3 "$out/long.log")"
+echo "SIGTERM to exit in the middle of a 10000-rollout batch: $elapsed_ms ms"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures suite check(s) failed"
   exit 1
