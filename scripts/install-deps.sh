@@ -8,7 +8,7 @@ packages=(
   libbox2d-dev libbullet-dev libmujoco-dev libqhull-dev libode-dev libdart-dev libdart-collision-ode-dev
   libeigen3-dev libfmt-dev libcli11-dev libtomlplusplus-dev libtbb-dev libsqlite3-dev libboost-dev doctest-dev
   libbenchmark-dev python3-matplotlib python3-cmaes sqlite3
-  libssl-dev pybind11-dev python3-dev python3-numpy python3-pytest chromium
+  libssl-dev pybind11-dev python3-dev python3-numpy python3-pytest python3-hypothesis chromium
   openmpi-bin libopenmpi-dev
   clang-format universal-ctags
 )

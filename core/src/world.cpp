@@ -1,5 +1,7 @@
 #include "peglab/core/world.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,11 +22,35 @@ double combined_friction(double friction_a, double friction_b) {
   return std::sqrt(friction_a * friction_b);
 }
 
+// The ranges every engine simulates without failing an assertion of its own: Box2D (single
+// precision) asserts a polygon's area above float epsilon and loses positions beyond ~1e5 m;
+// a planar contact task lives well inside them
+constexpr double kMinHalfExtent = 1e-3, kMaxHalfExtent = 1e4;  // m
+constexpr double kMaxCoordinate = 1e5;                         // m, m/s, rad, rad/s
+constexpr double kMaxMass = 1e6;                               // kg
+constexpr double kMaxFriction = 1e3;
+
 void validate_body_def(const BodyDef& def) {
   const BoxShape& b = def.shape;
-  if (!(b.half_width > 0.0) || !(b.half_height > 0.0) || !std::isfinite(b.half_width) ||
-      !std::isfinite(b.half_height)) {
-    throw InputError("body '" + def.name + "': box half extents must be finite and > 0");
+  if (!(b.half_width >= kMinHalfExtent && b.half_width <= kMaxHalfExtent) ||
+      !(b.half_height >= kMinHalfExtent && b.half_height <= kMaxHalfExtent)) {
+    throw InputError(
+        fmt::format("body '{}': box half extents must be in [{:g}, {:g}] m, got {:g} x {:g}",
+                    def.name, kMinHalfExtent, kMaxHalfExtent, b.half_width, b.half_height));
+  }
+  if (def.type == BodyType::dynamic && !(def.mass <= kMaxMass)) {
+    throw InputError(fmt::format("body '{}': a mass above {:g} kg is refused", def.name, kMaxMass));
+  }
+  if (!(def.friction <= kMaxFriction)) {
+    throw InputError(
+        fmt::format("body '{}': friction above {:g} is refused", def.name, kMaxFriction));
+  }
+  for (const double v : {def.pose.x, def.pose.y, def.pose.theta, def.velocity.vx, def.velocity.vy,
+                         def.velocity.omega}) {
+    if (std::abs(v) > kMaxCoordinate) {
+      throw InputError(fmt::format("body '{}': initial pose and velocity must be within ±{:g}",
+                                   def.name, kMaxCoordinate));
+    }
   }
   if (def.type == BodyType::dynamic && !(def.mass > 0.0 && std::isfinite(def.mass))) {
     throw InputError("body '" + def.name + "': a dynamic body needs a finite mass > 0");

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -91,6 +92,29 @@ std::vector<std::string> assignments(const py::dict& sets) {
 
 // --- a planar world ------------------------------------------------------------------
 
+// A number that enters the engine from Python: NaN or inf would silently poison the pose
+// (rollouts and batches already refuse them)
+double finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw InputError(std::string(what) + " must be a finite number");
+  return v;
+}
+
+// A seed as peglab's CLI takes it: an integer in [0, 2^64 - 1] (pybind's own conversion
+// refuses -1 with "incompatible function arguments", which names no rule)
+std::uint64_t seed_value(const py::int_& seed) {
+  if (PyObject_RichCompareBool(seed.ptr(), py::int_(0).ptr(), Py_LT) == 1) {
+    throw InputError("seed must be an integer in [0, 2^64 - 1], got " +
+                     py::str(py::handle(seed)).cast<std::string>());
+  }
+  const unsigned long long v = PyLong_AsUnsignedLongLong(seed.ptr());
+  if (PyErr_Occurred() != nullptr) {
+    PyErr_Clear();
+    throw InputError("seed must be an integer in [0, 2^64 - 1], got " +
+                     py::str(py::handle(seed)).cast<std::string>());
+  }
+  return v;
+}
+
 class PyWorld {
  public:
   PyWorld(const std::string& backend, const py::dict& settings) {
@@ -167,7 +191,8 @@ py::dict trajectory_dict(const Trajectory& tr, const Task& task,
 
 // peglab rollout's episode: the same parameters, settings, world, policy and stream
 py::dict rollout(const std::string& task_name, const std::string& backend_name,
-                 const std::string& policy_name, std::uint64_t seed, const py::dict& sets) {
+                 const std::string& policy_name, const py::int_& seed_arg, const py::dict& sets) {
+  const std::uint64_t seed = seed_value(seed_arg);
   // the setup `peglab rollout` makes (the same lookups, defaults and assignments)
   EpisodeSetup setup =
       resolve_episode_setup(catalog().tasks, catalog().policies, catalog().backends, task_name,
@@ -203,8 +228,10 @@ class PyBatch {
 class PyProblem {
  public:
   PyProblem(const std::string& path, std::optional<std::string> backend,
-            std::optional<std::string> learner, std::optional<std::uint64_t> seed,
+            std::optional<std::string> learner, std::optional<py::int_> seed_arg,
             const py::dict& sets, int jobs) {
+    std::optional<std::uint64_t> seed;
+    if (seed_arg) seed = seed_value(*seed_arg);
     const std::vector<std::string> file_sets = assignments(sets);
     load_experiment_plugins(catalog(), path, file_sets);
     ExperimentFile file = ExperimentFile::load(path);
@@ -348,10 +375,13 @@ class PyEpisode {
   }
   State reset() {
     runner_->start(trajectory_);
+    started_ = true;
     return trajectory_.states[0];
   }
   // (observation, step cost, diverged, ended)
   py::tuple step(const Action& action) {
+    require_started("step");
+    if (!action.allFinite()) throw InputError("an action must hold finite numbers");
     bool going_on = false;
     {
       py::gil_scoped_release free;
@@ -367,10 +397,16 @@ class PyEpisode {
     }
     return py::make_tuple(s, cost, trajectory_.diverged, !going_on);
   }
-  bool success() const { return !trajectory_.diverged && task_->success(trajectory_); }
+  bool success() const {
+    require_started("success");
+    return !trajectory_.diverged && task_->success(trajectory_);
+  }
   const EpisodeSpec& spec() const { return task_->episode(); }
-  int steps() const { return trajectory_.steps; }
-  py::dict trajectory() const { return trajectory_dict(trajectory_, *task_, names_); }
+  int steps() const { return started_ ? trajectory_.steps : 0; }
+  py::dict trajectory() const {
+    require_started("trajectory");
+    return trajectory_dict(trajectory_, *task_, names_);
+  }
   py::list scene() const {
     SceneRecorder scene;
     task_->build(scene);
@@ -391,10 +427,16 @@ class PyEpisode {
   const std::vector<std::string>& recorded_names() const { return names_; }
 
  private:
+  // before the first start() the trajectory is empty: reading it crashed (issue 28)
+  void require_started(const char* what) const {
+    if (!started_)
+      throw RunError(std::string(what) + "(): the episode has not started: call reset() first");
+  }
   std::unique_ptr<Task> task_;
   std::unique_ptr<RolloutRunner> runner_;
   Trajectory trajectory_;
   std::vector<std::string> names_;
+  bool started_ = false;
 };
 
 }  // namespace
@@ -454,12 +496,13 @@ PYBIND11_MODULE(_peglab, m) {
            py::arg("restitution") = 0.0)
       .def("set_gravity",
            [](PyWorld& w, double gx, double gy) {
-             w.world().set_gravity(Vec2{gx, gy});
+             w.world().set_gravity(Vec2{finite(gx, "gx"), finite(gy, "gy")});
            })
       .def(
           "apply_wrench",
           [](PyWorld& w, std::uint32_t body, double fx, double fy, double torque) {
-            w.world().apply_wrench(w.body(body), Wrench{fx, fy, torque});
+            w.world().apply_wrench(
+                w.body(body), Wrench{finite(fx, "fx"), finite(fy, "fy"), finite(torque, "torque")});
           },
           py::arg("body"), py::arg("fx"), py::arg("fy"), py::arg("torque") = 0.0)
       .def(
@@ -516,7 +559,7 @@ PYBIND11_MODULE(_peglab, m) {
 
   py::class_<PyProblem>(m, "Problem", "A learning problem from an experiment file.")
       .def(py::init<const std::string&, std::optional<std::string>, std::optional<std::string>,
-                    std::optional<std::uint64_t>, const py::dict&, int>(),
+                    std::optional<py::int_>, const py::dict&, int>(),
            py::arg("path"), py::arg("backend") = py::none(), py::arg("learner") = py::none(),
            py::arg("seed") = py::none(), py::arg("sets") = py::dict(), py::arg("jobs") = 0)
       .def_property_readonly("parameter_count", &PyProblem::parameter_count)

@@ -55,12 +55,21 @@ def test_an_episode_is_truncated_at_the_horizon_and_terminated_when_it_diverges(
     with pytest.raises(RuntimeError, match="reset"):
         env.step(np.zeros(3))
     env.reset()
-    # a non-finite action is flagged by the divergence guard (a huge finite one may not
-    # be: Box2D caps a body's travel per step at 2 m)
-    obs, reward, terminated, truncated, info = env.step(np.array([np.nan, 0.0, 0.0]))
-    assert terminated and not truncated and info["diverged"]
-    obs, info = env.reset()  # and the world is whole again
-    assert np.isfinite(obs).all()
+    # a non-finite action is refused, as rollouts and batches refuse it (issue 28), and the
+    # episode goes on
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan, 0.0, 0.0]))
+    obs, reward, terminated, truncated, info = env.step(np.zeros(3))
+    assert np.isfinite(obs).all() and np.isfinite(reward) and not terminated
+    # a blow-up is flagged by the divergence guard: a huge finite force on an engine in
+    # double precision (Box2D caps a body's travel per step at 2 m, so it never blows up)
+    if "ode" in peglab.built_backends():
+        blown = PeglabEnv("peg_insertion", backend="ode")
+        blown.reset(seed=0)
+        obs, reward, terminated, truncated, info = blown.step(np.array([1e300, 0.0, 0.0]))
+        assert terminated and not truncated and info["diverged"]
+        obs, info = blown.reset()  # and the world is whole again
+        assert np.isfinite(obs).all()
 
 
 def test_the_gym_rollout_equals_the_c_plus_plus_rollout_of_the_same_actions():

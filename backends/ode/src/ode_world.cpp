@@ -268,6 +268,7 @@ class OdeWorld final : public World {
   ~OdeWorld() override {
     ensure_ode();  // the destroying thread may not have stepped
     destroy();
+    if (failed_) retire_threading();
   }
 
   BodyId add_body(const BodyDef& def) override {
@@ -340,6 +341,7 @@ class OdeWorld final : public World {
  private:
   void rebuild();
   void destroy();
+  void retire_threading();
   void create(std::size_t i);
   void place(std::size_t i);
   void update_pairs();
@@ -378,6 +380,12 @@ class OdeWorld final : public World {
   bool diverged_ = false;             // a step produced a non-finite state: until reset()
   bool failed_ = false;               // an ODE error interrupted a step: rebuilt by reset()
 };
+
+// An error thrown out of a step leaves jobs in the threading implementation's list, and
+// freeing it then fails ODE's assertion "m_job_list == NULL", whose handler throws from a
+// destructor (std::terminate: found by the Python call-order test). Such an implementation
+// is let go instead: a small leak, once per failed step, which ODE's errors make rare.
+void OdeWorld::retire_threading() { (void)threading_.release(); }
 
 void OdeWorld::destroy() {
   records_.clear();
@@ -462,6 +470,10 @@ void OdeWorld::place(std::size_t i) {
 void OdeWorld::reset() {
   ensure_ode();
   if (failed_) {
+    destroy();
+    retire_threading();
+    threading_.reset(dThreadingAllocateSelfThreadedImplementation());
+    if (!threading_) throw RunError("ode: could not allocate a threading implementation");
     rebuild();  // an error may have left ODE's step memory in use
   } else {
     for (std::size_t i = 0; i < defs_.size(); ++i) place(i);
