@@ -63,7 +63,8 @@ void print_list(const Catalog& catalog, bool with_params) {
   } else {
     fmt::print("plugins (entries from one are marked [plugin PATH]; the others are built in):\n");
     for (const PluginRecord& r : catalog.plugins) {
-      fmt::print("  {}\n    sha256 {}, named by {}\n", r.path, r.sha256, r.named_by);
+      fmt::print("  {}\n    built for peglab {}, sha256 {}, named by {}\n", r.path, r.built_for,
+                 r.sha256, r.named_by);
     }
   }
 }

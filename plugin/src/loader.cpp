@@ -62,6 +62,15 @@ void place_figures(Registry<StudyEntry>& studies, const std::string& library) {
 
 int plugin_abi_version() { return PEGLAB_PLUGIN_ABI_VERSION; }
 
+bool same_minor_version(const std::string& a, const std::string& b) {
+  // "major.minor.patch": the part before the second dot
+  const auto minor_of = [](const std::string& v) {
+    const std::size_t first = v.find('.');
+    return first == std::string::npos ? v : v.substr(0, v.find('.', first + 1));
+  };
+  return !a.empty() && minor_of(a) == minor_of(b);
+}
+
 namespace {
 
 // SHA-256 of what feed() gives it, lower-case hex
@@ -137,6 +146,15 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
         where, canonical, info != nullptr ? info->abi_version : -1, built_with,
         PEGLAB_VERSION_STRING, PEGLAB_PLUGIN_ABI_VERSION));
   }
+  // the documented rule (docs/plugins.md): before 1.0 a plugin loads into the peglab
+  // major.minor it was built for (the ABI number catches layout changes; the version
+  // catches a plugin built against other headers that kept the number)
+  if (!same_minor_version(built_with, PEGLAB_VERSION_STRING)) {
+    throw InputError(fmt::format(
+        "{}plugin '{}' was built against peglab {}; this is peglab {}: a plugin loads into "
+        "the major.minor version it was built for; rebuild the plugin against this peglab",
+        where, canonical, built_with, PEGLAB_VERSION_STRING));
+  }
   if (info->cxx11_string_abi != PEGLAB_PLUGIN_CXX11_ABI_) {
     throw InputError(fmt::format(
         "{}plugin '{}' was compiled with _GLIBCXX_USE_CXX11_ABI={}, this peglab with {}: their "
@@ -175,7 +193,7 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
   merge(catalog.policies, added.policies, origin);
   merge(catalog.learners, added.learners, origin);
   merge(catalog.studies, added.studies, origin);
-  catalog.plugins.push_back({canonical, sha256_of_file(canonical), named_by});
+  catalog.plugins.push_back({canonical, sha256_of_file(canonical), named_by, built_with});
   return catalog.plugins.back();
 }
 

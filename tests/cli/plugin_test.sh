@@ -39,6 +39,7 @@ grep "corner_box" "$out/stdout" | grep -qF "[plugin $example]" || fail "corner_b
 grep "peg_insertion" "$out/stdout" | grep -qF "[plugin" && fail "a built-in task is marked as a plugin's"
 sha=$(sha256sum "$example" | cut -d' ' -f1)
 expect_text "$out/stdout" "sha256 $sha, named by --plugin" "list gives the plugin's SHA-256"
+grep -qE "built for peglab [0-9]+\.[0-9]+\.[0-9]+, sha256" "$out/stdout" || fail "list does not give the version a plugin was built for"
 
 # the plugin's task and policy on every built engine: the box ends in the corner, twice
 # the same bytes
@@ -116,6 +117,8 @@ expect_status 2 "plugin for another ABI" "$peglab" --plugin "$bad/libpeglab_test
 expect_text "$out/stderr" "was built for plugin ABI 999 (peglab 9.9.9); this peglab" "the ABI refusal names both ABIs"
 expect_status 2 "plugin built the other way with ASan" "$peglab" --plugin "$bad/libpeglab_test_other_sanitizer_plugin.so" list
 expect_text "$out/stderr" "AddressSanitizer, this peglab" "the sanitizer mismatch is refused"
+expect_status 2 "plugin built against another peglab minor version" "$peglab" --plugin "$bad/libpeglab_test_other_version_plugin.so" list
+expect_text "$out/stderr" "was built against peglab 0.0.1; this is peglab" "the version rule refuses another minor version"
 expect_status 2 "plugin with a built-in name" "$peglab" --plugin "$bad/libpeglab_test_duplicate_plugin.so" list
 expect_text "$out/stderr" "task 'peg_insertion' is registered twice: by built-in and by plugin $(realpath "$bad")/libpeglab_test_duplicate_plugin.so" "the duplicate names both origins"
 expect_status 2 "plugin that throws" "$peglab" --plugin "$bad/libpeglab_test_throwing_plugin.so" list

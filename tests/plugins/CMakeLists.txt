@@ -2,7 +2,7 @@
 # AddressSanitizer setting, a duplicate
 # name, a throwing registration, no entry point; and extra: a benign policy and a task
 # with planted mistakes for check-task.
-foreach(name wrong_abi other_sanitizer duplicate throwing no_entry extra)
+foreach(name wrong_abi other_sanitizer other_version duplicate throwing no_entry extra)
   peglab_add_plugin(peglab_test_${name}_plugin ${name}_plugin.cpp)
   peglab_configure_target(peglab_test_${name}_plugin)
 endforeach()

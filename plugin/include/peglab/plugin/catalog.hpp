@@ -16,9 +16,10 @@ namespace peglab {
 
 /// A plugin that was loaded: what a suite store and report record of it.
 struct PluginRecord {
-  std::string path;      ///< canonical absolute path of the shared library
-  std::string sha256;    ///< of the file's bytes, lower-case hex
-  std::string named_by;  ///< where it was asked for: "--plugin", "PEGLAB_PLUGIN_PATH", a file line
+  std::string path;       ///< canonical absolute path of the shared library
+  std::string sha256;     ///< of the file's bytes, lower-case hex
+  std::string named_by;   ///< where it was asked for: "--plugin", "PEGLAB_PLUGIN_PATH", a file line
+  std::string built_for;  ///< the peglab version whose headers it was compiled with
 };
 
 struct Catalog {

@@ -11,6 +11,10 @@ namespace peglab {
 /// The plugin ABI this program was built with (PEGLAB_PLUGIN_ABI_VERSION).
 int plugin_abi_version();
 
+/// Whether two peglab versions ("major.minor.patch") share major.minor: the rule by which a
+/// plugin built against one loads into the other.
+bool same_minor_version(const std::string& a, const std::string& b);
+
 /// Loads the shared library at path and adds what it registers to catalog, with origin
 /// "plugin <canonical path>". named_by says where the path was given, for messages
 /// ("--plugin", "PEGLAB_PLUGIN_PATH", "<file>:<line>: plugins"). A path already loaded is

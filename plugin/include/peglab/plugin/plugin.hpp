@@ -22,6 +22,11 @@
 /// registries' entries, Task, World, Policy, Learner, ParamSet) changes its layout or its
 /// virtual functions (4: a study states its claims as Findings, study/report.hpp). A plugin
 /// built for another ABI is refused when loaded.
+#if defined(PEGLAB_PLUGIN_ABI_VERSION) && PEGLAB_PLUGIN_ABI_VERSION != 4
+#error \
+    "PEGLAB_PLUGIN_ABI_VERSION is set by peglab/plugin/plugin.hpp, not by the build: a plugin declaring another ABI than its headers' would be loaded with the wrong layout"
+#endif
+#undef PEGLAB_PLUGIN_ABI_VERSION
 #define PEGLAB_PLUGIN_ABI_VERSION 4
 
 /// What a plugin says about how it was built (C layout, read before anything else).
