@@ -109,34 +109,12 @@ std::string sha256_of_text(std::string_view text) {
   return sha256_hex_of([&](auto&& update) { update(text.data(), text.size()); });
 }
 
-const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
-                                const std::string& named_by) {
-  const std::string where = named_by.empty() ? std::string() : named_by + ": ";
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(where + "plugin '" + path + "' does not exist");
-  if (!fs::is_regular_file(path, ec)) {
-    throw InputError(where + "plugin '" + path + "' is not a file (a shared library, .so)");
-  }
-  const std::string canonical = fs::canonical(path, ec).string();
-  for (const PluginRecord& r : catalog.plugins) {
-    if (r.path == canonical) return r;
-  }
-  const std::string origin = "plugin " + canonical;
+namespace {
 
-  // RTLD_LOCAL: two plugins may use the same helper names. Never dlclose'd (plugin.hpp).
-  void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (handle == nullptr) {
-    const char* why = dlerror();
-    throw InputError(where + "cannot load plugin '" + canonical +
-                     "': " + (why != nullptr ? why : "unknown dlopen error"));
-  }
-  auto abi = reinterpret_cast<AbiFunction>(dlsym(handle, kAbiSymbol));
-  if (abi == nullptr) {
-    throw InputError(where + "'" + canonical + "' is not a peglab plugin: it exports no " +
-                     kAbiSymbol + " (declare its registration with PEGLAB_PLUGIN from " +
-                     "peglab/plugin/plugin.hpp)");
-  }
-  const peglab_plugin_abi_info* info = abi();
+// What the plugin says about how it was built, against this program: the plugin ABI, the
+// peglab version, the std::string ABI and the sanitizer setting. Returns the version.
+std::string check_build_record(const peglab_plugin_abi_info* info, const std::string& where,
+                               const std::string& canonical) {
   const std::string built_with =
       info != nullptr && info->peglab_version != nullptr ? info->peglab_version : "?";
   if (info == nullptr || info->abi_version != PEGLAB_PLUGIN_ABI_VERSION) {
@@ -170,6 +148,39 @@ const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
         where, canonical, info->address_sanitizer != 0 ? "with" : "without",
         PEGLAB_PLUGIN_ASAN_ != 0 ? "with" : "without"));
   }
+  return built_with;
+}
+
+}  // namespace
+
+const PluginRecord& load_plugin(Catalog& catalog, const std::string& path,
+                                const std::string& named_by) {
+  const std::string where = named_by.empty() ? std::string() : named_by + ": ";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(where + "plugin '" + path + "' does not exist");
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError(where + "plugin '" + path + "' is not a file (a shared library, .so)");
+  }
+  const std::string canonical = fs::canonical(path, ec).string();
+  for (const PluginRecord& r : catalog.plugins) {
+    if (r.path == canonical) return r;
+  }
+  const std::string origin = "plugin " + canonical;
+
+  // RTLD_LOCAL: two plugins may use the same helper names. Never dlclose'd (plugin.hpp).
+  void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* why = dlerror();
+    throw InputError(where + "cannot load plugin '" + canonical +
+                     "': " + (why != nullptr ? why : "unknown dlopen error"));
+  }
+  auto abi = reinterpret_cast<AbiFunction>(dlsym(handle, kAbiSymbol));
+  if (abi == nullptr) {
+    throw InputError(where + "'" + canonical + "' is not a peglab plugin: it exports no " +
+                     kAbiSymbol + " (declare its registration with PEGLAB_PLUGIN from " +
+                     "peglab/plugin/plugin.hpp)");
+  }
+  const std::string built_with = check_build_record(abi(), where, canonical);
   auto entry = reinterpret_cast<EntryFunction>(dlsym(handle, kEntrySymbol));
   if (entry == nullptr) {
     throw InputError(where + "plugin '" + canonical + "' declares plugin ABI " +
