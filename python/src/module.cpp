@@ -99,21 +99,26 @@ double finite(double v, const char* what) {
   return v;
 }
 
-// A seed as peglab's CLI takes it: an integer in [0, 2^64 - 1] (pybind's own conversion
-// refuses -1 with "incompatible function arguments", which names no rule)
-std::uint64_t seed_value(const py::int_& seed) {
-  if (PyObject_RichCompareBool(seed.ptr(), py::int_(0).ptr(), Py_LT) == 1) {
-    throw InputError("seed must be an integer in [0, 2^64 - 1], got " +
-                     py::str(py::handle(seed)).cast<std::string>());
-  }
-  const unsigned long long v = PyLong_AsUnsignedLongLong(seed.ptr());
+// A seed or an iteration as peglab's CLI takes it: an integer in [0, 2^64 - 1] (pybind's
+// own conversion refuses -1 with "incompatible function arguments", which names no rule)
+std::uint64_t unsigned_value(const py::int_& value, const char* what) {
+  const auto refuse = [&] {
+    return InputError(std::string(what) + " must be an integer in [0, 2^64 - 1], got " +
+                      py::str(py::handle(value)).cast<std::string>());
+  };
+  if (PyObject_RichCompareBool(value.ptr(), py::int_(0).ptr(), Py_LT) == 1) throw refuse();
+  const unsigned long long v = PyLong_AsUnsignedLongLong(value.ptr());
   if (PyErr_Occurred() != nullptr) {
     PyErr_Clear();
-    throw InputError("seed must be an integer in [0, 2^64 - 1], got " +
-                     py::str(py::handle(seed)).cast<std::string>());
+    throw refuse();
   }
   return v;
 }
+std::uint64_t seed_value(const py::int_& seed) { return unsigned_value(seed, "seed"); }
+
+// The CLI's largest batch (the learners' batch_size bound): a batch beyond it is refused
+// rather than run for minutes with no way to stop it
+constexpr Eigen::Index kMaxBatchRows = 10000;
 
 class PyWorld {
  public:
@@ -245,8 +250,14 @@ class PyProblem {
 
   // K rollouts, parameters from the rows of thetas, rollout k with stream (seed, run,
   // iteration, k) as in run_learning: the same batch as `peglab learn`'s at that iteration
-  PyBatch run_batch(const Eigen::MatrixXd& thetas, std::uint64_t iteration, bool noise_free,
+  PyBatch run_batch(const Eigen::MatrixXd& thetas, const py::int_& iteration_arg, bool noise_free,
                     bool keep_trajectories = false) {
+    const std::uint64_t iteration = unsigned_value(iteration_arg, "iteration");
+    if (thetas.rows() > kMaxBatchRows) {
+      throw InputError("a batch holds at most " + std::to_string(kMaxBatchRows) +
+                       " rows (the learners' largest batch_size), got " +
+                       std::to_string(thetas.rows()) + ": split it");
+    }
     if (thetas.cols() != parameter_count()) {
       throw InputError("expected parameter vectors of " + std::to_string(parameter_count()) +
                        " numbers (rows), got " + std::to_string(thetas.cols()));

@@ -111,6 +111,16 @@ def test_the_found_crashes_now_raise():
         peglab.rollout("peg_insertion", seed=-1)
 
 
+def test_a_batch_is_capped_and_its_iteration_checked(source_dir):
+    problem = peglab.Problem(f"{source_dir}/tests/cli/mini_dmp.toml")
+    with pytest.raises(ValueError, match="a batch holds at most 10000 rows"):
+        problem.run_batch(np.zeros((10001, problem.parameter_count)))
+    with pytest.raises(ValueError, match=r"iteration must be an integer in \[0, 2\^64 - 1\]"):
+        problem.run_batch(np.zeros((1, problem.parameter_count)), iteration=-1)
+    with pytest.raises(ValueError, match="seed must be an integer"):
+        peglab.Problem(f"{source_dir}/tests/cli/mini_dmp.toml", seed=-3)
+
+
 def test_zz_report_the_number_of_calls():
     # runs last (pytest keeps file order): the count the closing note gives
     print(f"\nrandom call orders: {CALLS['examples']} examples, {CALLS['calls']} calls")
