@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "command.hpp"
@@ -61,6 +62,22 @@ struct Checks {
   }
 };
 
+// A dynamic body that is neither actuated nor tracked moves unseen: it is not recorded and
+// the divergence guard does not watch it (a warning: a task may mean it, e.g. clutter)
+void warn_untracked(const std::vector<BodyDef>& bodies, const std::vector<BodyId>& recorded) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].type != BodyType::dynamic) continue;
+    const bool seen =
+        std::any_of(recorded.begin(), recorded.end(), [&](BodyId id) { return id.index == i; });
+    if (!seen) {
+      fmt::print(
+          "  warn  dynamic body '{}' is neither actuated nor tracked: it is not recorded and "
+          "the divergence guard does not watch it (name it in the task's tracked_bodies())\n",
+          bodies[i].name);
+    }
+  }
+}
+
 // The scene once: a dynamic actuated body, unique names, the tracked bodies, the start
 bool check_scene(const Task& task, Checks& checks) {
   const EpisodeSpec& ep = task.episode();
@@ -77,6 +94,7 @@ bool check_scene(const Task& task, Checks& checks) {
                               scene.bodies.size(), scene.bodies[actuated.index].name, tracked,
                               ep.horizon, ep.control_period, ep.substeps),
                   "");
+    warn_untracked(scene.bodies, recorded);
     return true;
   } catch (const std::exception& e) {
     checks.report("scene", e.what());

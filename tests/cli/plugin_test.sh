@@ -91,6 +91,9 @@ for case in "1|the task's actuated body 'box' is fixed" \
   expect_text "$out/stderr" "$message" "a rollout refuses mistake $mistake"
 done
 # a declared state cost that a learner would trust though it is negative
+# a dynamic body neither actuated nor tracked: a warning, not a failure
+expect_status 0 "check-task, mistake 7" "$peglab" --plugin "$extra" check-task flawed_box --set task.mistake=7 --backends box2d
+expect_text "$out/stdout" "warn  dynamic body 'loose' is neither actuated nor tracked" "check-task warns of an untracked dynamic body"
 expect_status 1 "check-task, mistake 6" "$peglab" --plugin "$extra" check-task flawed_box --set task.mistake=6
 expect_text "$out/stdout" "FAIL  mujoco: the task's state cost: the task's state cost at step 50 is -1: it must be finite and >= 0" "check-task names mistake 6"
 expect_status 1 "rollout, mistake 6" "$peglab" --plugin "$extra" rollout --task flawed_box --set task.mistake=6

@@ -4,8 +4,9 @@
 // - the task "flawed_box" (parameter mistake): 0 a sound box to push; 1 its controlled body
 //   fixed; 2 initial_state unlike the body's pose; 3 two bodies of one name; 4 a goal
 //   outside the divergence bounds; 5 a tracked body it does not add; 6 a declared state
-//   cost that turns negative at the last step. check-task and RolloutRunner must refuse
-//   1-5, check-task and every cost 6;
+//   cost that turns negative at the last step; 7 a dynamic body it neither actuates nor
+//   tracks. check-task and RolloutRunner must refuse 1-5, check-task and every cost 6;
+//   check-task warns of 7;
 // - the policy "restless": pushes harder in every episode it runs (a hidden counter), so
 //   check-task's reruns must differ.
 #include "peglab/plugin/plugin.hpp"
@@ -51,6 +52,12 @@ class FlawedBox final : public peglab::Task {
       other.pose = peglab::Pose{0.0, 1.0, 0.0};
       world.add_body(other);
     }
+    if (mistake_ == 7) {  // a dynamic body the task neither actuates nor tracks
+      peglab::BodyDef loose = box;
+      loose.name = "loose";
+      loose.pose = peglab::Pose{0.0, 1.0, 0.0};
+      world.add_body(loose);
+    }
     return world.add_body(box);
   }
   bool success(const peglab::Trajectory& rollout) const override {
@@ -92,7 +99,7 @@ PEGLAB_PLUGIN(catalog) {
   peglab::TaskEntry flawed;
   flawed.name = "flawed_box";
   flawed.description = "a box with a planted mistake (test plugin)";
-  flawed.params = {peglab::integer_param("mistake", 0, 0, 6, "which mistake (0: none)")};
+  flawed.params = {peglab::integer_param("mistake", 0, 0, 7, "which mistake (0: none)")};
   flawed.make = [](const peglab::ParamSet& p) -> std::unique_ptr<peglab::Task> {
     return std::make_unique<FlawedBox>(static_cast<int>(p.integer("mistake")));
   };
