@@ -240,7 +240,13 @@ sets = ["learner.pi2.batch_size=10000", "policy.theta_y=0.0"]
 EOF
 "$peglab" suite "$out/long.toml" --out "$out/long" --jobs 1 --python /bin/false >"$out/long.log" 2>&1 &
 pid=$!
-sleep 3
+# the plan line is printed once the signal handlers are in place (a slow start, e.g. under
+# the sanitizers, must not meet the default SIGTERM action); then into the batch
+for _ in $(seq 600); do
+  grep -q "units, 0 already finished" "$out/long.log" 2>/dev/null && break
+  sleep 0.1
+done
+sleep 2
 start=$(date +%s%N)
 kill -TERM "$pid"
 wait "$pid"
