@@ -239,7 +239,7 @@ class Box2dWorld final : public World {
 BackendEntry box2d_backend() {
   BackendEntry e;
   e.name = "box2d";
-  e.description = "Box2D 2.4.1: float, sequential impulses, polygons shrunk by the 0.01 m skin";
+  e.description = "Box2D 2.4.1: float, sequential impulses, sharp corners (corner_radius 0)";
   const Box2dSettings d;
   e.settings = {
       integer_param("velocity_iterations", d.velocity_iterations, 1, 1000,
