@@ -11,8 +11,8 @@ namespace {
 
 constexpr double kPower = 0.8;
 
-// The sign test of `above` against `below` runs (ties with the constant dropped):
-// "for" is more runs on the favoured side than chance
+// The sign test of the runs on the favoured side of a constant against those on the other
+// (ties with the constant already dropped): "for" is more on the favoured side than chance
 Comparison sign_test(int favoured, int other, const std::string& what, double alpha) {
   Comparison c;
   const int n = favoured + other;
