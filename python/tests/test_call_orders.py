@@ -26,6 +26,13 @@ SETTINGS = dict(max_examples=EXAMPLES, deadline=None, derandomize=True, database
                 suppress_health_check=[HealthCheck.too_slow])
 
 
+@pytest.fixture(scope="module", autouse=True)
+def report_the_number_of_calls():
+    yield
+    # after the module's tests: the count the closing note gives (pytest -s shows it)
+    print(f"\nrandom call orders: {CALLS['examples']} examples, {CALLS['calls']} calls")
+
+
 def call(f, *args):
     CALLS["calls"] += 1
     try:
@@ -119,9 +126,3 @@ def test_a_batch_is_capped_and_its_iteration_checked(source_dir):
         problem.run_batch(np.zeros((1, problem.parameter_count)), iteration=-1)
     with pytest.raises(ValueError, match="seed must be an integer"):
         peglab.Problem(f"{source_dir}/tests/cli/mini_dmp.toml", seed=-3)
-
-
-def test_zz_report_the_number_of_calls():
-    # runs last (pytest keeps file order): the count the closing note gives
-    print(f"\nrandom call orders: {CALLS['examples']} examples, {CALLS['calls']} calls")
-    assert CALLS["calls"] > 0

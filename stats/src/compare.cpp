@@ -195,18 +195,22 @@ int needed_to_decide(const std::vector<Comparison>& parts, bool all_needed_for) 
   return needed;
 }
 
+// "Some part holds" at family level: the smallest p times the parts, at most 1
+double bonferroni(const std::vector<Comparison>& parts, double Comparison::*p) {
+  double smallest = 1;
+  for (const Comparison& part : parts) smallest = std::min(smallest, part.*p);
+  return std::min(1.0, smallest * static_cast<double>(parts.size()));
+}
+
 }  // namespace
 
 Comparison all_of(const std::vector<Comparison>& parts, const std::string& test) {
   Comparison c;
   c.test = test;
   if (parts.empty()) return c;
-  c.p_for = 0, c.p_against = 1;
-  for (const Comparison& p : parts) {
-    c.p_for = std::max(c.p_for, p.p_for);
-    c.p_against = std::min(c.p_against, p.p_against);
-  }
-  c.p_against = std::min(1.0, c.p_against * static_cast<double>(parts.size()));
+  c.p_for = 0;
+  for (const Comparison& p : parts) c.p_for = std::max(c.p_for, p.p_for);
+  c.p_against = bonferroni(parts, &Comparison::p_against);  // any part reversed
   c.needed = needed_to_decide(parts, true);
   return c;
 }
@@ -215,14 +219,8 @@ Comparison some_of(const std::vector<Comparison>& parts, const std::string& test
   Comparison c;
   c.test = test;
   if (parts.empty()) return c;
-  c.p_for = 1, c.p_against = 1;
-  for (const Comparison& p : parts) {
-    c.p_for = std::min(c.p_for, p.p_for);
-    c.p_against = std::min(c.p_against, p.p_against);
-  }
-  const auto m = static_cast<double>(parts.size());
-  c.p_for = std::min(1.0, c.p_for * m);
-  c.p_against = std::min(1.0, c.p_against * m);
+  c.p_for = bonferroni(parts, &Comparison::p_for);
+  c.p_against = bonferroni(parts, &Comparison::p_against);
   c.needed = needed_to_decide(parts, false);
   return c;
 }

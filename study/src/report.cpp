@@ -81,6 +81,12 @@ void decide_family(std::vector<Finding>& family, double alpha) {
   }
 }
 
+std::string sample_to_decide(int needed, const std::string& unit, const std::string& level) {
+  if (needed == 0) return "no number of " + unit + " decides it: the observed effect is nil.";
+  if (needed < 0) return "";
+  return fmt::format("about {} {} at the observed effect (power 0.8, {}).", needed, unit, level);
+}
+
 std::string Finding::bullet() const {
   std::string where = engine + (scope.empty() ? "" : ", " + scope);
   std::string p;

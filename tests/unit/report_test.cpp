@@ -153,6 +153,9 @@ TEST_CASE("report: runs of one cell with identical results count once") {
   // 2 of 2 above one half: p = 1/4 against, which decides nothing
   CHECK(r.find("**box2d, fd, section 6: \"the methods could not learn higher-dimensional "
                "parameters\"** — inconclusive") != std::string::npos);
+  // all of 2 learned: the exact binomial test against one half needs 5 runs at that rate
+  // (scipy: binomtest(5, 5, 0.5, alternative="greater") = 1/32 <= 0.05, 4 of 4 gives 1/16)
+  CHECK(r.find("To decide it: about 5 distinct runs at the observed effect") != std::string::npos);
 }
 
 namespace {
@@ -298,6 +301,8 @@ TEST_CASE("report: tied learners leave the ordering claim inconclusive") {
   CHECK(r.find("log-rank") != std::string::npos);
   CHECK(r.find("for the claim p = 1, against it p = 1") != std::string::npos);
   CHECK(r.find("FD 3 seeds (one distinct run)") != std::string::npos);
+  // and no line claims that some number of seeds would decide a tie
+  CHECK(r.find("To decide it: about") == std::string::npos);
 }
 
 TEST_CASE("report: the ordering claim is decided against when the data say so") {

@@ -301,12 +301,7 @@ StudyEntry friction_sweep_study() {
   e.figures_module = "friction_sweep_figures.py";  // beside the plugin's library
   e.load = [](SuiteContext& context) -> std::unique_ptr<Study> {
     if (!context.file().has_table("friction_sweep")) return nullptr;
-    const auto* learning = context.find<LearningStudy>("learning");
-    if (learning == nullptr || learning->groups().empty()) {
-      throw InputError(context.file().where("friction_sweep", "") +
-                       "[friction_sweep] reruns learned policies: the suite has no "
-                       "[learning.<group>]");
-    }
+    (void)LearningStudy::required(context, "friction_sweep", "reruns learned policies");
     return std::make_unique<FrictionSweep>(context);
   };
   return e;

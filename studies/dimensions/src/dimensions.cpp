@@ -128,22 +128,16 @@ Unit DimensionsStudy::dimension_unit(const Cell& cell, const std::string& backen
   u.kind = "dimensions";
   LearningProblem problem = learning_.run_problem(cell.group, backend, learner, seed);
   u.expected_cost = LearningStudy::learning_cost(problem);
-  u.run = [problem = std::move(problem), key = u.key, group = cell.group.name, bases = cell.bases,
-           dofs]() -> std::vector<StoreRows> {
-    const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
-    if (r.stopped) return {};
-    NamedValues row = {{"key", key},
-                       {"grp", group},
-                       {"backend", problem.backend_name},
-                       {"learner", problem.learner_name},
-                       {"seed", static_cast<long long>(problem.seed)},
-                       {"bases", static_cast<long long>(bases)},
-                       {"dofs", dofs},
-                       {"parameters", static_cast<long long>(problem.initial.size())}};
-    for (auto& v : learning_outcome(r)) row.push_back(std::move(v));
-    StoreRows rows("dimensions");
-    rows.add(row);
-    return {rows};
+  NamedValues row = {{"key", u.key},
+                     {"grp", cell.group.name},
+                     {"backend", problem.backend_name},
+                     {"learner", problem.learner_name},
+                     {"seed", static_cast<long long>(problem.seed)},
+                     {"bases", static_cast<long long>(cell.bases)},
+                     {"dofs", dofs},
+                     {"parameters", static_cast<long long>(problem.initial.size())}};
+  u.run = [problem = std::move(problem), row = std::move(row)] {
+    return rerun_rows(problem, "dimensions", row);
   };
   return u;
 }
@@ -180,10 +174,7 @@ StudyEntry DimensionsStudy::entry() {
   e.figures_dir = builtin_figures_dir(PEGLAB_STUDY_SOURCE_DIR);
   e.load = [](SuiteContext& context) -> std::unique_ptr<Study> {
     if (!context.file().has_table("dimensions")) return nullptr;
-    if (context.find<LearningStudy>("learning") == nullptr) {
-      throw InputError(context.file().where("dimensions", "") +
-                       "[dimensions] reruns a learning group: the suite has no [learning.<group>]");
-    }
+    (void)LearningStudy::required(context, "dimensions", "reruns a learning group");
     return std::make_unique<DimensionsStudy>(context);
   };
   return e;

@@ -166,12 +166,7 @@ void DimensionsStudy::report_engine(const ResultStore& store, const std::string&
     f.p_against = pooled.runs > 0 ? c.p_against : std::numeric_limits<double>::quiet_NaN();
     f.effect = fmt::format("{}/{} distinct runs learned", pooled.learned, pooled.runs);
     f.sample = fmt::format("{} distinct runs", pooled.runs);
-    if (c.needed > 0) {
-      f.to_decide = fmt::format(
-          "about {} distinct runs at the observed rate (power 0.8 at "
-          "level 0.05 for this test; the family's adjustment asks somewhat more).",
-          c.needed);
-    }
+    f.to_decide = sample_to_decide(c.needed, "distinct runs", kSingleTestLevel);
     findings.push_back(std::move(f));
   }
 }

@@ -11,12 +11,8 @@ namespace peglab {
 DisturbanceStudy::DisturbanceStudy(const SuiteContext& context, std::string table, bool noise,
                                    DisturbanceSpec spec)
     : context_(context), table_(std::move(table)), noise_(noise), spec_(std::move(spec)) {
-  const LearningStudy* learning = context.find<LearningStudy>("learning");
-  if (learning == nullptr) {
-    throw InputError(context.file().where(table_, "") + "[" + table_ +
-                     "] reruns learned policies: the suite has no [learning.<group>]");
-  }
-  groups_ = learning->groups_of(context.file(), table_);
+  groups_ = LearningStudy::required(context, table_, "reruns learned policies")
+                .groups_of(context.file(), table_);
 }
 
 std::vector<TableSpec> DisturbanceStudy::tables() const {

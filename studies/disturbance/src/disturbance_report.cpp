@@ -118,12 +118,7 @@ std::optional<Finding> DisturbanceStudy::claim_unstable(
   f.effect = fmt::format("{}/{} succeed [Wilson {:.2f}, {:.2f}]; 50% at σ = {}", small->successes,
                          small->episodes, lo, hi, half_text(half_of(points)));
   f.sample = fmt::format("{} episodes", small->episodes);
-  if (c.needed > 0) {
-    f.to_decide = fmt::format(
-        "about {} episodes at the observed rate (power 0.8 at level 0.05 for this test; the "
-        "family's adjustment asks somewhat more).",
-        c.needed);
-  }
+  f.to_decide = sample_to_decide(c.needed, "episodes", kSingleTestLevel);
   return f;
 }
 

@@ -290,12 +290,9 @@ void LandscapeStudy::report_arrows(const ResultStore& store, ReportWriter& out) 
     f.p_against = estimated ? c.p_against : std::numeric_limits<double>::quiet_NaN();
     f.effect = "downhill arrows: " + effect;
     f.sample = fmt::format("{} arrows per learner", arrows);
-    if (c.needed > 0) {
-      f.to_decide = fmt::format(
-          "about {} arrows per part and learner at the observed effect "
-          "(power 0.8 at level 0.05).",
-          c.needed);
-    }
+    f.to_decide = sample_to_decide(c.needed, "arrows per part and learner",
+                                   "each test at level 0.05 divided by the learners and "
+                                   "engines: a conservative count");
     family.push_back(std::move(f));
   }
   out.claims(std::move(family));

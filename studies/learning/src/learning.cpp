@@ -93,6 +93,26 @@ std::vector<Column> learning_outcome_columns() {
           {"final_noise_free_cost", ColumnType::real}};
 }
 
+std::vector<StoreRows> rerun_rows(const LearningProblem& problem, const std::string& table,
+                                  NamedValues columns) {
+  const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
+  if (r.stopped) return {};
+  for (auto& v : learning_outcome(r)) columns.push_back(std::move(v));
+  StoreRows rows(table);
+  rows.add(columns);
+  return {rows};
+}
+
+const LearningStudy& LearningStudy::required(const SuiteContext& context, const std::string& table,
+                                             const std::string& what) {
+  const auto* learning = context.find<LearningStudy>("learning");
+  if (learning == nullptr || learning->groups().empty()) {
+    throw InputError(context.file().where(table, "") + "[" + table + "] " + what +
+                     ": the suite has no [learning.<group>]");
+  }
+  return *learning;
+}
+
 LearningStudy::LearningStudy(const SuiteContext& context) : context_(context) {
   const ExperimentFile& file = context.file();
   file.require_keys_in("learning", {});  // keys belong in a group's table

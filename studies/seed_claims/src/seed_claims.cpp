@@ -49,12 +49,9 @@ double level_each(std::size_t parts, std::size_t engines) {
 }
 
 std::string needed_text(const Comparison& c, const std::string& unit) {
-  if (c.needed == 0) return "no number of " + unit + " decides it: the observed effect is nil.";
-  if (c.needed < 0) return "";
-  return fmt::format(
-      "about {} {} per learner at the observed effect (power 0.8 for each test at level "
-      "0.05 divided by its parts and engines: a conservative count).",
-      c.needed, unit);
+  return sample_to_decide(c.needed, unit + " per learner",
+                          "each test at level 0.05 divided by the claim's parts and engines: a "
+                          "conservative count");
 }
 
 Finding finding_of(const Comparison& c, std::string claim, std::string engine, std::string scope,

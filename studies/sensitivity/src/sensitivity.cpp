@@ -83,17 +83,11 @@ Unit SensitivityStudy::sensitivity_unit(const LearningGroup& g, const std::strin
   problem.initial = initial_[index];
   if (runs_.max_iterations > 0) problem.max_iterations = runs_.max_iterations;
   u.expected_cost = LearningStudy::learning_cost(problem);
-  u.run = [problem = std::move(problem), key = u.key, group = g.name,
-           index]() -> std::vector<StoreRows> {
-    const LearningResult r = run_learning(problem, {}, &suite_stop_flag());
-    if (r.stopped) return {};
-    NamedValues row = learning_run_identity(key, group, problem);
-    row.insert(row.end(),
-               {{"point", static_cast<long long>(index)}, {"theta0", join_theta(problem.initial)}});
-    for (auto& v : learning_outcome(r)) row.push_back(std::move(v));
-    StoreRows rows("sensitivity");
-    rows.add(row);
-    return {rows};
+  NamedValues row = learning_run_identity(u.key, g.name, problem);
+  row.insert(row.end(),
+             {{"point", static_cast<long long>(index)}, {"theta0", join_theta(problem.initial)}});
+  u.run = [problem = std::move(problem), row = std::move(row)] {
+    return rerun_rows(problem, "sensitivity", row);
   };
   return u;
 }
@@ -256,10 +250,7 @@ StudyEntry SensitivityStudy::entry() {
   e.figures_dir = builtin_figures_dir(PEGLAB_STUDY_SOURCE_DIR);
   e.load = [](SuiteContext& context) -> std::unique_ptr<Study> {
     if (!context.file().has_table("sensitivity")) return nullptr;
-    if (context.find<LearningStudy>("learning") == nullptr) {
-      throw InputError(context.file().where("sensitivity", "") +
-                       "[sensitivity] reruns learning groups: the suite has no [learning.<group>]");
-    }
+    (void)LearningStudy::required(context, "sensitivity", "reruns learning groups");
     return std::make_unique<SensitivityStudy>(context);
   };
   return e;

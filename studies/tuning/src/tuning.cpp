@@ -53,8 +53,8 @@ TuningGrid load_grid(const ExperimentFile& file, const Catalog& catalog,
 TuningStudy::TuningStudy(const SuiteContext& context) : context_(context) {
   const ExperimentFile& file = context.file();
   file.require_keys_in("tuning", {"groups", "seeds", "rollouts"});
-  const auto* learning = context.find<LearningStudy>("learning");
-  groups_ = learning->groups_of(file, "tuning");
+  groups_ = LearningStudy::required(context, "tuning", "tunes learning groups' learners")
+                .groups_of(file, "tuning");
   for (const std::int64_t s :
        file.integers("tuning", "seeds").value_or(std::vector<std::int64_t>{})) {
     if (s < 0) throw InputError(file.where("tuning", "seeds") + "seeds must be >= 0");
@@ -153,21 +153,13 @@ Unit TuningStudy::unit(const LearningGroup& g, const std::string& backend, const
   LearningProblem p = problem(g, backend, grid, index, seed);
   u.expected_cost = LearningStudy::learning_cost(p);
   const auto budget = static_cast<long long>(std::llround(u.expected_cost / episode_cost(*p.task)));
-  u.run = [p = std::move(p), key = u.key, group = g.name, phase, setting = grid.key, index,
-           value = grid.values[index], budget]() -> std::vector<StoreRows> {
-    const LearningResult r = run_learning(p, {}, &suite_stop_flag());
-    if (r.stopped) return {};
-    NamedValues row = learning_run_identity(key, group, p);
-    row.insert(row.end(), {{"phase", phase},
-                           {"setting", setting},
-                           {"value_index", static_cast<long long>(index)},
-                           {"value", value},
-                           {"budget", budget}});
-    for (auto& v : learning_outcome(r)) row.push_back(std::move(v));
-    StoreRows rows("tuning_runs");
-    rows.add(row);
-    return {rows};
-  };
+  NamedValues row = learning_run_identity(u.key, g.name, p);
+  row.insert(row.end(), {{"phase", phase},
+                         {"setting", grid.key},
+                         {"value_index", static_cast<long long>(index)},
+                         {"value", grid.values[index]},
+                         {"budget", budget}});
+  u.run = [p = std::move(p), row = std::move(row)] { return rerun_rows(p, "tuning_runs", row); };
   return u;
 }
 
@@ -260,11 +252,7 @@ StudyEntry TuningStudy::entry() {
   e.order = 15;
   e.load = [](SuiteContext& context) -> std::unique_ptr<Study> {
     if (!context.file().has_table("tuning")) return nullptr;
-    if (context.find<LearningStudy>("learning") == nullptr) {
-      throw InputError(context.file().where("tuning", "") +
-                       "[tuning] tunes learning groups' learners: the suite has no "
-                       "[learning.<group>]");
-    }
+    (void)LearningStudy::required(context, "tuning", "tunes learning groups' learners");
     return std::make_unique<TuningStudy>(context);
   };
   return e;

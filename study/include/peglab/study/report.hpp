@@ -49,6 +49,15 @@ struct Finding {
 /// reader scans for "which engines agree"), separately for and against, then each verdict.
 void decide_family(std::vector<Finding>& family, double alpha = kClaimAlpha);
 
+/// What an inconclusive claim's line says would decide it: "about N <unit> at the observed
+/// effect (power 0.8, <level>)." for N > 0; that no sample does for N == 0 (the observed
+/// effect is nil); "" when it could not be computed (N < 0). `level` says at which level
+/// the count was made (e.g. 0.05 over the claim's parts and engines).
+std::string sample_to_decide(int needed, const std::string& unit, const std::string& level);
+/// The level of a claim decided by one test per engine.
+inline constexpr const char* kSingleTestLevel =
+    "level 0.05 for this test; the adjustment over the engines asks somewhat more";
+
 /// "p = 0.031" (three significant digits; "p < 1e-6" below that; "–" for NaN).
 std::string p_text(double p);
 

@@ -54,6 +54,12 @@ NamedValues learning_outcome(const LearningResult& result);
 /// Those columns' declarations, in the same order.
 std::vector<Column> learning_outcome_columns();
 
+/// A learning problem run again (a rerun of a group's run) as one row of `table`:
+/// `columns` (the run's identity and the rerun's own), then its outcome; nothing when the
+/// suite is being stopped. What the units of [sensitivity], [dimensions] and [tuning] run.
+std::vector<StoreRows> rerun_rows(const LearningProblem& problem, const std::string& table,
+                                  NamedValues columns);
+
 /// Per learner, what one group's runs on one engine came to.
 struct RunSummary {
   int seeds = 0;
@@ -86,6 +92,10 @@ struct RerunSettings {
 class LearningStudy final : public Study {
  public:
   static StudyEntry entry();
+  /// The suite's learning study, for a study that reruns its groups; InputError at
+  /// [table] ("[table] <what>: the suite has no [learning.<group>]") when there is none.
+  static const LearningStudy& required(const SuiteContext& context, const std::string& table,
+                                       const std::string& what);
   explicit LearningStudy(const SuiteContext& context);
 
   const std::vector<LearningGroup>& groups() const { return groups_; }
